@@ -1,0 +1,1 @@
+"""Sickness predictors beyond the dose: 6-DOF subjective-vertical conflict, Salter vision-motion model."""

@@ -1,0 +1,1 @@
+"""Vehicle models: linear multibody assembly, 13-DOF bus, car, tyres, powertrain and brakes, driver model."""

@@ -1,0 +1,78 @@
+"""The config loader: tagged values, unknown keys, error messages that name file and field."""
+
+import pytest
+from kinetosis.envs.config import (
+    ConfigError,
+    FrozenModel,
+    atomic_write_text,
+    config_dir,
+    load_yaml,
+    resolve_config,
+    tagged,
+)
+from pydantic import PositiveFloat, ValidationError
+
+
+class Inner(FrozenModel):
+    stiffness: tagged(PositiveFloat)
+
+
+class Outer(FrozenModel):
+    name: str
+    inner: Inner
+
+
+def test_tagged_mapping_and_bare_number_give_the_same_value(tmp_path):
+    a = tmp_path / "a.yaml"
+    a.write_text("name: x\ninner: {stiffness: {value: 5.0, unit: N/m, tag: estimate, source: s}}\n")
+    b = tmp_path / "b.yaml"
+    b.write_text("name: x\ninner: {stiffness: 5.0}\n")
+    assert load_yaml(a, Outer) == load_yaml(b, Outer)
+    assert load_yaml(a, Outer).inner.stiffness == 5.0
+
+
+def test_unknown_key_is_an_error_naming_file_and_dotted_path(tmp_path):
+    path = tmp_path / "typo.yaml"
+    path.write_text("name: x\ninner: {stifness: 5.0}\n")
+    with pytest.raises(ConfigError) as info:
+        load_yaml(path, Outer)
+    message = str(info.value)
+    assert "typo.yaml" in message and "inner.stifness" in message
+
+
+def test_bad_tag_and_out_of_range_value_are_errors(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("name: x\ninner: {stiffness: {value: 5.0, tag: guessed}}\n")
+    with pytest.raises(ConfigError, match="inner.stiffness.*tag must be one of"):
+        load_yaml(path, Outer)
+    path.write_text("name: x\ninner: {stiffness: -1}\n")
+    with pytest.raises(ConfigError, match="inner.stiffness"):
+        load_yaml(path, Outer)
+
+
+def test_models_are_frozen():
+    model = Outer(name="x", inner=Inner(stiffness=1.0))
+    with pytest.raises(ValidationError):
+        model.name = "y"
+
+
+def test_missing_file_and_bad_yaml(tmp_path):
+    with pytest.raises(ConfigError, match="no such file"):
+        load_yaml(tmp_path / "absent.yaml", Outer)
+    path = tmp_path / "broken.yaml"
+    path.write_text("name: [unclosed\n")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_yaml(path, Outer)
+
+
+def test_resolve_config_lists_shipped_names_on_a_miss():
+    assert config_dir().is_dir()
+    with pytest.raises(ConfigError, match="not a file and not a shipped routes config"):
+        resolve_config("no_such_route", "routes")
+
+
+def test_atomic_write_leaves_no_temporary_files(tmp_path):
+    target = tmp_path / "sub" / "out.txt"
+    atomic_write_text(target, "hello")
+    assert target.read_text() == "hello"
+    assert [p.name for p in target.parent.iterdir()] == ["out.txt"]

@@ -1,0 +1,1 @@
+"""kinetosis.training: the command-line tools (analyze, world, train, evaluate, ...), reports and plots."""
