@@ -52,8 +52,10 @@ class ChassisInputs:
     ground_vy : (N,)
         Lateral velocity of the ground (bridge-deck sway) in the vehicle frame [m/s].
     aero : (N, 6)
-        Aerodynamic Fx, Fy, Fz [N] and Mx, My, Mz [N m] about the sprung-body CoG in the vehicle
-        frame (x forward, y left, z up). Drag is a negative Fx.
+        Wind loads Fx, Fy, Fz [N] and Mx, My, Mz [N m] about the sprung-body CoG in the vehicle
+        frame (x forward, y left, z up), IN ADDITION to the still-air drag that the vehicle model
+        applies itself (−½ ρ C_D A v_x²): a wind model passes its total aerodynamic loads minus
+        that still-air drag in Fx, so zeros mean calm air.
     grade : (N,)
         Road grade, rise over run [-], positive uphill.
     """
