@@ -1,0 +1,222 @@
+"""Occupant-point kinematics: specific force and angular motion at seats, backrests and floors.
+
+Rigid-body kinematics of the sprung body replaces the bus report's eq. 63 (which adds yaw and roll
+accelerations to the lateral one as magnitudes; ``shared/spec/bus13dof.md``, contradiction 3). For a cabin
+point at ``r`` from the sprung-body CoG (body frame, x forward, y left, z up; metres)::
+
+    a_point = a_cog + α × r + ω × (ω × r)                  (body frame, rigid body)
+    f       = a_point − g_vec = a_point + |g| u_body        (what an accelerometer there reads)
+
+where ``u_body`` is the world "up" direction seen in the body frame. Euler convention: intrinsic z-y-x
+(yaw ψ, pitch θ, roll φ), world-from-body rotation R = R_z(ψ) R_y(θ) R_x(φ); right-handed, so positive roll
+raises the left side and positive pitch lowers the front (as ``bus13dof.md`` and ``vehicles/protocol.py``).
+Then u_body = Rᵀ e_z = (−sin θ, sin φ cos θ, cos φ cos θ), independent of yaw; the full rotation is used,
+not a small-angle form. A level vehicle at rest reads f = (0, 0, +|g|).
+
+On a sprung seat (the bus's driver and passenger seats) the occupant's seat-surface point also carries the
+occupant mass's heave acceleration relative to the seat base, ``seat_heave_accel``, along body z; backrest
+and floor points move with the body. The seat-heave displacement (millimetres) does not change ``r``.
+
+Results are in the OCCUPANT frame: x forward for the occupant, y to the occupant's left, z up (body z),
+obtained by the occupant's yaw relative to the body (0 forward facing, π rearward facing).
+
+Which consumer uses which form:
+
+* ISO 2631-1 comfort and sickness weightings (Wk, Wd, Wc, Wf; r.m.s., VDV, MSDV) take
+  :attr:`OccupantMotion.dynamic_specific_force`, the accelerometer signal with the static 1 g removed along
+  occupant z (tilt components such as |g| sin φ stay in, as in a seat-pad measurement).
+* Rotational comfort (We on roll, pitch, yaw) takes :attr:`OccupantMotion.angular_acceleration`.
+* The SVC model (``sickness/svc.py``) takes the full :attr:`OccupantMotion.specific_force` (its GIF input)
+  and :attr:`OccupantMotion.angular_velocity`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from kinetosis.envs.config import FrozenModel, tagged
+from kinetosis.envs.vehicles.protocol import ChassisOutputs
+from pydantic import NonNegativeInt, confloat
+
+GRAVITY = 9.81
+"""Gravitational acceleration |g| [m/s²]; the SVC model's reference value (its state renormalises to it)."""
+
+Surface = Literal["seat", "backrest", "floor"]
+
+
+class OccupantPoint(FrozenModel):
+    """One measuring point on an occupant's seat, backrest or floor.
+
+    Attributes
+    ----------
+    name : str
+        Label, e.g. ``"driver seat"``.
+    position : (float, float, float)
+        Point from the sprung-body CoG in the body frame (x forward, y left, z up) [m].
+    facing : "forward", "rearward" or float
+        Occupant orientation: forward (yaw 0), rearward (yaw π), or the occupant frame's yaw relative to
+        the body [rad] in [−π, π], positive turning the occupant's forward axis to the left.
+    surface : "seat", "backrest" or "floor"
+        Measuring surface (ISO 2631-1 Fig. 1): seat pan, seat back or feet.
+    seat : int or None
+        Index of the vehicle's sprung seat (column of ``ChassisOutputs.seat_heave_accel``) the occupant sits
+        on; None for a rigid seat or a point not tied to one. Only a ``"seat"`` surface point adds the heave.
+    """
+
+    name: str
+    position: tagged(tuple[float, float, float])
+    facing: Literal["forward", "rearward"] | confloat(ge=-np.pi, le=np.pi) = "forward"
+    surface: Surface = "seat"
+    seat: NonNegativeInt | None = None
+
+    @property
+    def body_to_occupant(self) -> np.ndarray:
+        """Rotation (3, 3) taking body-frame vectors to the occupant frame (yaw about body z)."""
+        if self.facing == "forward":
+            return np.eye(3)
+        if self.facing == "rearward":
+            return np.diag([-1.0, -1.0, 1.0])
+        cos_yaw, sin_yaw = np.cos(self.facing), np.sin(self.facing)
+        # occupant axes in body coordinates are the rows: x_o = (cos ψ, sin ψ, 0), y_o = (−sin ψ, cos ψ, 0)
+        return np.array([[cos_yaw, sin_yaw, 0.0], [-sin_yaw, cos_yaw, 0.0], [0.0, 0.0, 1.0]])
+
+
+@dataclass(frozen=True)
+class OccupantPoints:
+    """A set of occupant points as arrays, built once and reused every step.
+
+    Attributes
+    ----------
+    names : tuple of str
+        Point labels, length P.
+    positions : ndarray, shape (P, 3)
+        Points from the CoG, body frame [m].
+    body_to_occupant : ndarray, shape (P, 3, 3)
+        Body-to-occupant rotation per point.
+    seat_index : ndarray of int, shape (P,)
+        Sprung-seat column per point, −1 where no seat heave applies.
+    """
+
+    names: tuple[str, ...]
+    positions: np.ndarray
+    body_to_occupant: np.ndarray
+    seat_index: np.ndarray
+
+    @classmethod
+    def from_configs(cls, points: Sequence[OccupantPoint]) -> OccupantPoints:
+        """Stack point configs; a point adds seat heave only if it is on a ``"seat"`` surface with a seat."""
+        if len(points) == 0:
+            raise ValueError("points: at least one OccupantPoint is needed")
+        return cls(
+            names=tuple(point.name for point in points),
+            positions=np.array([point.position for point in points], dtype=np.float64),
+            body_to_occupant=np.stack([point.body_to_occupant for point in points]),
+            seat_index=np.array(
+                [point.seat if point.surface == "seat" and point.seat is not None else -1 for point in points]
+            ),
+        )
+
+
+@dataclass(frozen=True)
+class OccupantMotion:
+    """Motion at every occupant point, occupant frame; leading axes those of the chassis outputs.
+
+    Attributes
+    ----------
+    specific_force : ndarray, shape (N, P, 3) or (N, k, P, 3)
+        f = a_point − g_vec [m/s²]; (0, 0, +|g|) for a level vehicle at rest.
+    angular_velocity : ndarray, same shape
+        Angular velocity of the body in the occupant frame [rad/s] (roll, pitch, yaw for the occupant).
+    angular_acceleration : ndarray, same shape
+        Angular acceleration in the occupant frame [rad/s²].
+    gravity : float
+        |g| used [m/s²].
+    """
+
+    specific_force: np.ndarray
+    angular_velocity: np.ndarray
+    angular_acceleration: np.ndarray
+    gravity: float
+
+    @property
+    def dynamic_specific_force(self) -> np.ndarray:
+        """Specific force with the static 1 g removed along occupant z [m/s²]: the ISO 2631-1 weighting input."""
+        return self.specific_force - np.array([0.0, 0.0, self.gravity])
+
+
+def gravity_up_in_body(roll: np.ndarray, pitch: np.ndarray) -> np.ndarray:
+    """World up direction in the body frame, u = Rᵀ e_z = (−sin θ, sin φ cos θ, cos φ cos θ), shape (..., 3).
+
+    Intrinsic z-y-x Euler angles (yaw, pitch θ, roll φ) [rad]; yaw does not enter.
+    """
+    return np.stack([-np.sin(pitch), np.sin(roll) * np.cos(pitch), np.cos(roll) * np.cos(pitch)], axis=-1)
+
+
+def occupant_motion(
+    outputs: ChassisOutputs, points: OccupantPoints | Sequence[OccupantPoint], gravity: float = GRAVITY
+) -> OccupantMotion:
+    """Specific force, angular velocity and angular acceleration at every point, for every vehicle.
+
+    Parameters
+    ----------
+    outputs : ChassisOutputs
+        Chassis outputs of one substep (fields of shape (N, ...)) or of ``substeps`` (shape (N, k, ...));
+        read: ``accel_cog``, ``angular_velocity``, ``angular_acceleration``, ``roll``, ``pitch``,
+        ``seat_heave_accel``.
+    points : OccupantPoints or sequence of OccupantPoint
+        The measuring points (build :class:`OccupantPoints` once to avoid restacking every step).
+    gravity : float
+        |g| [m/s²], positive.
+
+    Returns
+    -------
+    OccupantMotion
+        Arrays of shape (*lead, P, 3), lead = (N,) or (N, k).
+    """
+    if not isinstance(points, OccupantPoints):
+        points = OccupantPoints.from_configs(points)
+    if not gravity > 0.0:
+        raise ValueError(f"gravity must be > 0 m/s², got {gravity!r}")
+    accel_cog = np.asarray(outputs.accel_cog, dtype=np.float64)
+    omega = np.asarray(outputs.angular_velocity, dtype=np.float64)
+    alpha = np.asarray(outputs.angular_acceleration, dtype=np.float64)
+    lead = accel_cog.shape[:-1]
+    for label, values in (("angular_velocity", omega), ("angular_acceleration", alpha)):
+        if values.shape != accel_cog.shape:
+            raise ValueError(f"outputs.{label}: shape {values.shape}, expected accel_cog's {accel_cog.shape}")
+    seat_accel = np.asarray(outputs.seat_heave_accel, dtype=np.float64)
+    n_seats = seat_accel.shape[-1]
+    used = points.seat_index[points.seat_index >= 0]
+    if used.size and used.max() >= n_seats:
+        raise ValueError(
+            f"points: seat index {int(used.max())} out of range; this vehicle has {n_seats} sprung seats "
+            f"(accepted 0..{n_seats - 1}, or None)"
+        )
+
+    r = points.positions  # (P, 3)
+    omega_p = omega[..., None, :]  # (*lead, 1, 3)
+    # Rigid body: a_point = a_cog + α × r + ω × (ω × r)   (bus13dof.md, contradiction 3)
+    tangential = np.cross(alpha[..., None, :], r)
+    centripetal = np.cross(omega_p, np.cross(omega_p, r))
+    up = gravity_up_in_body(np.asarray(outputs.roll), np.asarray(outputs.pitch))  # (*lead, 3)
+    force_body = accel_cog[..., None, :] + tangential + centripetal + gravity * up[..., None, :]
+    # Sprung seat: occupant-mass heave acceleration relative to the seat base, along body z.
+    on_seat = points.seat_index >= 0
+    if on_seat.any():
+        heave = np.zeros((*lead, r.shape[0]))
+        heave[..., on_seat] = seat_accel[..., points.seat_index[on_seat]]
+        force_body[..., 2] += heave
+
+    def to_occupant(vectors: np.ndarray) -> np.ndarray:
+        return np.einsum("pij,...pj->...pi", points.body_to_occupant, vectors)
+
+    shape = (*lead, r.shape[0], 3)
+    return OccupantMotion(
+        specific_force=to_occupant(force_body),
+        angular_velocity=to_occupant(np.broadcast_to(omega_p, shape)),
+        angular_acceleration=to_occupant(np.broadcast_to(alpha[..., None, :], shape)),
+        gravity=float(gravity),
+    )
