@@ -87,13 +87,14 @@ class SVCParameters(FrozenModel):
     p: tagged(PositiveFloat)
     gravity: tagged(PositiveFloat)
 
-    def as_array(self) -> np.ndarray:
-        """The numeric parameters in the order the integration kernel reads them (float64, length 12)."""
-        return np.array(
-            [self.k_a, self.k_omega, self.k_omega_c, self.k_vc, self.k_ac, self.tau_d, self.tau_a,
-             self.tau, self.b, self.tau_i, self.p, self.gravity],
-            dtype=np.float64,
-        )
+    def as_tuple(self) -> tuple[float, ...]:
+        """The numeric parameters in the order the integration step reads them (12 floats).
+
+        A tuple, not an array: the compiled kernel then holds them as immutable values and hoists the
+        reciprocals out of its time loop.
+        """
+        return (self.k_a, self.k_omega, self.k_omega_c, self.k_vc, self.k_ac, self.tau_d, self.tau_a,
+                self.tau, self.b, self.tau_i, self.p, self.gravity)
 
 
 def load_svc_parameters(name_or_path: str | os.PathLike = "svc_in1") -> SVCParameters:
@@ -125,23 +126,27 @@ def _euler_step(x, w, f, dt, p, out, conflict):
     """
     k_a, k_w, k_wc, k_vc, k_ac = p[0], p[1], p[2], p[3], p[4]
     tau_d, tau_a, tau, b, tau_i, gain_p, gravity = p[5], p[6], p[7], p[8], p[9], p[10], p[11]
+    # Reciprocals once per call (loop-invariant, hoisted by the compiler): multiplications replace divisions.
     canal_damping = 1.0 / tau_d + 1.0 / tau_a
     canal_stiffness = 1.0 / (tau_d * tau_a)
+    inv_tau, inv_tau_d, inv_b2 = 1.0 / tau, 1.0 / tau_d, 1.0 / (b * b)
+    inv_gif_sum, inv_omega_sum = 1.0 / (1.0 + k_ac), 1.0 / (1.0 + k_wc)
+    inv_tau_i2 = 1.0 / (tau_i * tau_i)
     # Canals: ω_s = (1/τ_d + 1/τ_a) ẋ_scc + x_scc/(τ_d τ_a) + ω   (S8, omega_s)
     ws0 = canal_damping * x[3] + canal_stiffness * x[0] + w[0]
     ws1 = canal_damping * x[4] + canal_stiffness * x[1] + w[1]
     ws2 = canal_damping * x[5] + canal_stiffness * x[2] + w[2]
     # Internal GIF f̂ = [K_a (f − g) + K_vc x_vc + K_ac ((f − v_s) + v̂_s)] / (1 + K_ac)   (S8, hf)
-    hf0 = (k_a * (f[0] - x[18]) + k_vc * x[15] + k_ac * ((f[0] - x[6]) + x[9])) / (1.0 + k_ac)
-    hf1 = (k_a * (f[1] - x[19]) + k_vc * x[16] + k_ac * ((f[1] - x[7]) + x[10])) / (1.0 + k_ac)
-    hf2 = (k_a * (f[2] - x[20]) + k_vc * x[17] + k_ac * ((f[2] - x[8]) + x[11])) / (1.0 + k_ac)
+    hf0 = (k_a * (f[0] - x[18]) + k_vc * x[15] + k_ac * ((f[0] - x[6]) + x[9])) * inv_gif_sum
+    hf1 = (k_a * (f[1] - x[19]) + k_vc * x[16] + k_ac * ((f[1] - x[7]) + x[10])) * inv_gif_sum
+    hf2 = (k_a * (f[2] - x[20]) + k_vc * x[17] + k_ac * ((f[2] - x[8]) + x[11])) * inv_gif_sum
     # Internal angular velocity ω̂_s = [x̂_scc + K_ω ω + K_ωc ω_s] / (1 + K_ωc)   (S8, homega_s)
-    hw0 = (x[12] + k_w * w[0] + k_wc * ws0) / (1.0 + k_wc)
-    hw1 = (x[13] + k_w * w[1] + k_wc * ws1) / (1.0 + k_wc)
-    hw2 = (x[14] + k_w * w[2] + k_wc * ws2) / (1.0 + k_wc)
+    hw0 = (x[12] + k_w * w[0] + k_wc * ws0) * inv_omega_sum
+    hw1 = (x[13] + k_w * w[1] + k_wc * ws1) * inv_omega_sum
+    hw2 = (x[14] + k_w * w[2] + k_wc * ws2) * inv_omega_sum
     # Hill function of the conflict c = v_s − v̂_s: H = (|c|/b)² / (1 + (|c|/b)²)   (S8, x_H)
     c0, c1, c2 = x[6] - x[9], x[7] - x[10], x[8] - x[11]
-    ratio = (c0 * c0 + c1 * c1 + c2 * c2) / (b * b)
+    ratio = (c0 * c0 + c1 * c1 + c2 * c2) * inv_b2
     hill = ratio / (1.0 + ratio)
     # Canal dynamics: ẍ_scc = −(1/τ_d + 1/τ_a) ẋ_scc − x_scc/(τ_d τ_a) − ω
     out[0] = x[0] + dt * x[3]
@@ -151,17 +156,17 @@ def _euler_step(x, w, f, dt, p, out, conflict):
     out[4] = x[4] + dt * (-canal_damping * x[4] - canal_stiffness * x[1] - w[1])
     out[5] = x[5] + dt * (-canal_damping * x[5] - canal_stiffness * x[2] - w[2])
     # Sensed vertical: v̇_s = (f − v_s)/τ − ω_s × v_s
-    out[6] = x[6] + dt * ((f[0] - x[6]) / tau - (ws1 * x[8] - ws2 * x[7]))
-    out[7] = x[7] + dt * ((f[1] - x[7]) / tau - (ws2 * x[6] - ws0 * x[8]))
-    out[8] = x[8] + dt * ((f[2] - x[8]) / tau - (ws0 * x[7] - ws1 * x[6]))
+    out[6] = x[6] + dt * ((f[0] - x[6]) * inv_tau - (ws1 * x[8] - ws2 * x[7]))
+    out[7] = x[7] + dt * ((f[1] - x[7]) * inv_tau - (ws2 * x[6] - ws0 * x[8]))
+    out[8] = x[8] + dt * ((f[2] - x[8]) * inv_tau - (ws0 * x[7] - ws1 * x[6]))
     # Internal vertical: dv̂_s/dt = (f̂ − v̂_s)/τ − ω̂_s × v̂_s
-    out[9] = x[9] + dt * ((hf0 - x[9]) / tau - (hw1 * x[11] - hw2 * x[10]))
-    out[10] = x[10] + dt * ((hf1 - x[10]) / tau - (hw2 * x[9] - hw0 * x[11]))
-    out[11] = x[11] + dt * ((hf2 - x[11]) / tau - (hw0 * x[10] - hw1 * x[9]))
+    out[9] = x[9] + dt * ((hf0 - x[9]) * inv_tau - (hw1 * x[11] - hw2 * x[10]))
+    out[10] = x[10] + dt * ((hf1 - x[10]) * inv_tau - (hw2 * x[9] - hw0 * x[11]))
+    out[11] = x[11] + dt * ((hf2 - x[11]) * inv_tau - (hw0 * x[10] - hw1 * x[9]))
     # Internal canal: dx̂_scc/dt = −x̂_scc/τ_d − [K_ω ω + K_ωc (ω_s − ω̂_s)]/τ_d
-    out[12] = x[12] + dt * (-x[12] / tau_d - (k_w * w[0] + k_wc * (ws0 - hw0)) / tau_d)
-    out[13] = x[13] + dt * (-x[13] / tau_d - (k_w * w[1] + k_wc * (ws1 - hw1)) / tau_d)
-    out[14] = x[14] + dt * (-x[14] / tau_d - (k_w * w[2] + k_wc * (ws2 - hw2)) / tau_d)
+    out[12] = x[12] + dt * (-x[12] * inv_tau_d - (k_w * w[0] + k_wc * (ws0 - hw0)) * inv_tau_d)
+    out[13] = x[13] + dt * (-x[13] * inv_tau_d - (k_w * w[1] + k_wc * (ws1 - hw1)) * inv_tau_d)
+    out[14] = x[14] + dt * (-x[14] * inv_tau_d - (k_w * w[2] + k_wc * (ws2 - hw2)) * inv_tau_d)
     # Conflict integral: ẋ_vc = v_s − v̂_s
     out[15] = x[15] + dt * c0
     out[16] = x[16] + dt * c1
@@ -171,18 +176,19 @@ def _euler_step(x, w, f, dt, p, out, conflict):
     g1 = x[19] + dt * -(w[2] * x[18] - w[0] * x[20])
     g2 = x[20] + dt * -(w[0] * x[19] - w[1] * x[18])
     g_norm = np.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
-    out[18] = g0 / g_norm * gravity
-    out[19] = g1 / g_norm * gravity
-    out[20] = g2 / g_norm * gravity
+    rescale = gravity / g_norm
+    out[18] = g0 * rescale
+    out[19] = g1 * rescale
+    out[20] = g2 * rescale
     # Accumulation: τ_I² MSI'' + 2 τ_I MSI' + MSI = P H   (S8, last two rows)
-    out[21] = x[21] + dt * ((-2.0 * tau_i * x[21] - x[22] + gain_p * hill) / tau_i / tau_i)
+    out[21] = x[21] + dt * ((-2.0 * tau_i * x[21] - x[22] + gain_p * hill) * inv_tau_i2)
     out[22] = x[22] + dt * x[21]
     conflict[0] = out[6] - out[9]
     conflict[1] = out[7] - out[10]
     conflict[2] = out[8] - out[11]
 
 
-_euler_step_compiled = numba.njit(cache=True)(_euler_step)
+_euler_step_compiled = numba.njit(cache=True, inline="always")(_euler_step)
 
 
 @numba.njit(cache=True)
@@ -197,7 +203,9 @@ def _advance_compiled(state, omega, gif, dt, p, conflict):  # pragma: no cover -
             current[:] = following
 
 
-def advance_numpy(state: np.ndarray, omega: np.ndarray, gif: np.ndarray, dt: float, p: np.ndarray) -> np.ndarray:
+def advance_numpy(
+    state: np.ndarray, omega: np.ndarray, gif: np.ndarray, dt: float, p: tuple[float, ...]
+) -> np.ndarray:
     """Pure-numpy reference of the kernel: same equations, vectorised over the batch, loop over time.
 
     Parameters
@@ -208,8 +216,8 @@ def advance_numpy(state: np.ndarray, omega: np.ndarray, gif: np.ndarray, dt: flo
         Head angular velocity [rad/s] and specific force [m/s²] per sample.
     dt : float
         Sample step [s].
-    p : ndarray, shape (12,)
-        :meth:`SVCParameters.as_array`.
+    p : tuple of 12 floats
+        :meth:`SVCParameters.as_tuple`.
 
     Returns
     -------
@@ -270,7 +278,7 @@ class SVCMeter:
             raise ValueError(f"shape entries must be >= 1, got {self.shape}")
         self.dt = float(dt)
         self.use_compiled = use_compiled
-        self._parameter_array = params.as_array()
+        self._parameters = params.as_tuple()
         self._rest = rest_state(params)
         self.state = np.broadcast_to(self._rest, (*self.shape, N_STATES)).copy()
 
@@ -318,7 +326,7 @@ class SVCMeter:
         flat_f = np.ascontiguousarray(f.reshape(n_batch, n_samples, 3))
         if self.use_compiled:
             conflict = np.empty_like(flat_omega)
-            _advance_compiled(flat_state, flat_omega, flat_f, self.dt, self._parameter_array, conflict)
+            _advance_compiled(flat_state, flat_omega, flat_f, self.dt, self._parameters, conflict)
         else:
-            conflict = advance_numpy(flat_state, flat_omega, flat_f, self.dt, self._parameter_array)
+            conflict = advance_numpy(flat_state, flat_omega, flat_f, self.dt, self._parameters)
         return SVCUpdate(msi=self.msi, conflict=conflict.reshape(*self.shape, n_samples, 3))

@@ -177,7 +177,7 @@ def test_numba_kernel_equals_numpy_path_with_rotation():
         np.testing.assert_allclose(a.conflict, b.conflict, rtol=1e-12, atol=1e-14)
     np.testing.assert_allclose(compiled.state, reference.state, rtol=1e-12, atol=1e-14)
     state = np.tile(rest_state(IN1), (4, 1))
-    advance_numpy(state, omega, f, 0.005, IN1.as_array())
+    advance_numpy(state, omega, f, 0.005, IN1.as_tuple())
     np.testing.assert_allclose(state, compiled.state, rtol=1e-12, atol=1e-14)
 
 
