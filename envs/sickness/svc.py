@@ -266,7 +266,8 @@ class SVCMeter:
     -----
     Every member starts at :func:`rest_state`. Inputs are head-frame quantities; passing the occupant-frame
     seat values of :func:`kinetosis.envs.occupants.points.occupant_motion` (``specific_force``, the full form
-    with gravity, and ``angular_velocity``) treats the head as moving with the seat.
+    with gravity, and ``angular_velocity``) treats the head as moving with the seat; for a ``substeps`` chunk
+    those arrays are (N, k, P, 3), so pass ``np.moveaxis(values, 1, 2)`` to get (N, P, k, 3).
     """
 
     def __init__(self, params: SVCParameters, shape: int | Sequence[int], dt: float, use_compiled: bool = True):

@@ -92,15 +92,25 @@ def test_long_runs_match_spec_table_at_euler_001():
                 assert msi_at_minute[minute][member] == pytest.approx(value, abs=0.006), (minute, member)
 
 
-def test_translation_conflict_amplitude_matches_closed_form():
-    # Spec §4.1.c: per-axis |c/a| of the translation-only closed form; 0.1 Hz on x, 0.3 Hz on y, 0.5 Hz on z.
+@pytest.mark.parametrize(
+    "preset, frequencies, duration, continuous_rtol, printed",
+    [
+        ("svc_in1", (0.1, 0.3, 0.5), 150.0, 0.01, (0.146, 0.284, 0.114)),
+        # Wada 2018: resonance ω₀ = √(K_vc/((1 + K_ac) τ)) = 0.1125 Hz where |c/a| = 1 − K_a = 0.9 (spec §4.1.c);
+        # ζ = 0.071 is small, so Euler at 5 ms lifts the peak ~2.5 % and the transient needs ~300 s to die out.
+        ("svc_wada2018", (0.05, 0.11254, 0.3), 330.0, 0.03, (None, 0.9, None)),
+    ],
+)
+def test_translation_conflict_amplitude_matches_closed_form(preset, frequencies, duration, continuous_rtol, printed):
+    # Spec §4.1.c: per-axis |c/a| of the translation-only closed form; one frequency on each of x, y, z.
     # Forward Euler maps s to (z − 1)/Δt exactly, so the discrete amplitude is |H((e^{jωΔt} − 1)/Δt)|
-    # (tolerance 1e-5, fit residue only); the continuous |H(jω)| holds within 1 % at Δt = 5 ms.
-    dt, duration, window = 0.005, 150.0, 60.0
-    frequencies = np.array([0.1, 0.3, 0.5])
+    # (tolerance 1e-5, fit residue only); the continuous |H(jω)| holds within the stated Euler error.
+    params = load_svc_parameters(preset)
+    dt, window = 0.005, 60.0
+    frequencies = np.array(frequencies)
     n_samples = int(duration / dt)
     f = np.stack([sine_along(axis, 1.0, fr, n_samples, dt) for axis, fr in enumerate(frequencies)])
-    conflict = SVCMeter(IN1, 3, dt).update(np.zeros_like(f), f).conflict
+    conflict = SVCMeter(params, 3, dt).update(np.zeros_like(f), f).conflict
     t_after = (np.arange(n_samples) + 1) * dt
     tail = t_after > duration - window
     amplitudes = []
@@ -112,11 +122,13 @@ def test_translation_conflict_amplitude_matches_closed_form():
         others = np.delete(conflict[member], member, axis=1)
         assert np.abs(others).max() < 1e-12
     omega = 2 * np.pi * frequencies
-    discrete = np.abs(closed_form_conflict_gain(IN1, (np.exp(1j * omega * dt) - 1) / dt))
-    continuous = np.abs(closed_form_conflict_gain(IN1, 1j * omega))
+    discrete = np.abs(closed_form_conflict_gain(params, (np.exp(1j * omega * dt) - 1) / dt))
+    continuous = np.abs(closed_form_conflict_gain(params, 1j * omega))
     np.testing.assert_allclose(amplitudes, discrete, rtol=1e-5)
-    np.testing.assert_allclose(amplitudes, continuous, rtol=0.01)
-    np.testing.assert_allclose(continuous, [0.146, 0.284, 0.114], atol=6e-4)  # spec's printed values
+    np.testing.assert_allclose(amplitudes, continuous, rtol=continuous_rtol)
+    for value, expected in zip(continuous, printed, strict=True):  # the spec's printed values
+        if expected is not None:
+            assert value == pytest.approx(expected, abs=6e-4)
 
 
 def test_msi_matches_lsim_of_closed_form_within_euler_error():
