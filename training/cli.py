@@ -14,7 +14,7 @@ from importlib.metadata import PackageNotFoundError, version
 
 from kinetosis.envs.config import ConfigError
 
-SUBCOMMAND_MODULES: tuple[str, ...] = ()
+SUBCOMMAND_MODULES: tuple[str, ...] = ("kinetosis.training.analyze",)
 
 
 def package_version() -> str:

@@ -1,0 +1,283 @@
+"""Streaming ISO 2631-1 meters for rewards, batched over N vehicles (and any further channel axes).
+
+Each meter is fed one chunk of raw (unweighted) samples per environment step, shape
+``(*shape, n_samples)`` with ``shape = (N, ...)``, filters it with the weighting's second-order
+sections carrying their state between chunks (:class:`~kinetosis.envs.comfort.weighting.WeightingFilter`)
+and returns what this step added. Chunks may have any length, so the per-step increments of the dose
+Σ a_w² Δt add up exactly to the offline value on the whole signal. ``reset(mask)`` restarts the meters
+of the vehicles selected by a boolean mask over N (vector envs reset finished episodes only).
+
+Discrete forms (Δt = 1/fs; spec iso2631_and_sickness_models.md §3.1): MSDV² = Σ a_w[n]² Δt
+(ISO 2631-1 Annex D, eq. D.1); exponential running mean square y[n] = α y[n−1] + (1 − α) a_w[n]²,
+α = e^{−Δt/τ} (ISO 2631-1 §6.3.1, eq. 4), y = 0 after a reset.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import NamedTuple
+
+import numpy as np
+from kinetosis.envs.comfort.metrics import AxisFactor, resolve_preset
+from kinetosis.envs.comfort.weighting import WeightingFilter
+from scipy.signal import lfilter
+
+__all__ = ["MSDVMeter", "RunningRMSMeter", "RunningRMSStep", "ComfortMeter", "ComfortStep"]
+
+
+def _check_shape(shape) -> tuple[int, ...]:
+    shape = (shape,) if isinstance(shape, (int, np.integer)) else tuple(shape)
+    if not shape or any(not isinstance(n, (int, np.integer)) or n < 1 for n in shape):
+        raise ValueError(f"shape must be a non-empty tuple of positive sizes (N, ...), got {shape!r}")
+    return tuple(int(n) for n in shape)
+
+
+def _check_fs(fs: float) -> float:
+    if not (isinstance(fs, (int, float, np.integer, np.floating)) and math.isfinite(fs) and fs > 0):
+        raise ValueError(f"fs must be a finite sampling rate > 0 Hz, got {fs!r}")
+    return float(fs)
+
+
+def _check_tau(tau: float) -> float:
+    if not (isinstance(tau, (int, float, np.integer, np.floating)) and math.isfinite(tau) and tau > 0):
+        raise ValueError(f"tau must be a finite integration time > 0 s, got {tau!r}")
+    return float(tau)
+
+
+def _check_chunk(chunk, shape: tuple[int, ...], name: str) -> np.ndarray:
+    array = np.asarray(chunk, dtype=float)
+    if array.shape[:-1] != shape or array.ndim != len(shape) + 1 or array.shape[-1] == 0:
+        raise ValueError(f"{name} must have shape {(*shape, 'n_samples')} with n_samples >= 1, got {array.shape}")
+    return array
+
+
+def _check_mask(mask, n_vehicles: int) -> np.ndarray | None:
+    """None (reset all) or a boolean array of shape (N,)."""
+    if mask is None:
+        return None
+    array = np.asarray(mask)
+    if array.dtype != bool or array.shape != (n_vehicles,):
+        raise ValueError(f"mask must be a boolean array of shape ({n_vehicles},), got {array.dtype} {array.shape}")
+    return array
+
+
+def _filter_mask(mask: np.ndarray | None, shape: tuple[int, ...]) -> np.ndarray | None:
+    """A mask over N spread over every channel of a filter of leading ``shape`` = (N, ...)."""
+    if mask is None:
+        return None
+    return np.broadcast_to(mask.reshape((-1,) + (1,) * (len(shape) - 1)), shape)
+
+
+def _exponential_mean_square(squared: np.ndarray, previous: np.ndarray, alpha: float) -> np.ndarray:
+    """y[n] = α y[n−1] + (1 − α) x[n] over the last axis, starting from ``previous`` (spec §3.1)."""
+    # lfilter's transposed direct form carries z = α y[n−1] for b = [1 − α], a = [1, −α]
+    running, _ = lfilter([1.0 - alpha], [1.0, -alpha], squared, axis=-1, zi=alpha * previous[..., None])
+    return running
+
+
+class MSDVMeter:
+    """Motion sickness dose meter: MSDV² = Σ a_wf² Δt accumulated chunk by chunk (ISO 2631-1 Annex D).
+
+    Parameters
+    ----------
+    fs : float
+        Sampling rate of the chunks in Hz.
+    shape : tuple of int
+        Leading shape ``(N, ...)`` of every chunk (vehicles, then e.g. occupants).
+    weighting : str
+        Frequency weighting, ``"Wf"`` for the vertical motion-sickness dose.
+    """
+
+    def __init__(self, fs: float, shape: Sequence[int], weighting: str = "Wf") -> None:
+        self.fs = _check_fs(fs)
+        self.shape = _check_shape(shape)
+        self.weighting = weighting
+        self._filter = WeightingFilter(weighting, self.fs, self.shape)
+        self._msdv_squared = np.zeros(self.shape)
+
+    def update(self, raw_chunk) -> np.ndarray:
+        """Filter one chunk (m/s², shape ``(*shape, n_samples)``); return this chunk's Σ a_w² Δt in m²/s³."""
+        a_w = self._filter.process(_check_chunk(raw_chunk, self.shape, "raw_chunk"))
+        increment = np.sum(a_w * a_w, axis=-1) / self.fs  # ISO 2631-1 eq. D.1, rectangle sum
+        self._msdv_squared += increment
+        return increment
+
+    @property
+    def msdv_squared(self) -> np.ndarray:
+        """MSDV² so far in m²/s³ (a copy), shape ``shape``."""
+        return self._msdv_squared.copy()
+
+    @property
+    def msdv(self) -> np.ndarray:
+        """MSDV so far in m/s^1.5, shape ``shape``."""
+        return np.sqrt(self._msdv_squared)
+
+    def reset(self, mask=None) -> None:
+        """Zero the dose and the filter state, for all vehicles or those where ``mask`` (shape (N,)) is True."""
+        mask = _check_mask(mask, self.shape[0])
+        self._filter.reset(_filter_mask(mask, self.shape))
+        if mask is None:
+            self._msdv_squared[...] = 0.0
+        else:
+            self._msdv_squared[mask] = 0.0
+
+
+class RunningRMSStep(NamedTuple):
+    """What one chunk gives a :class:`RunningRMSMeter`.
+
+    Attributes
+    ----------
+    running_rms : ndarray
+        Exponential running r.m.s. at the chunk's last sample (m/s², rad/s² for We).
+    dose_increment : ndarray
+        Σ a_w² Δt over the chunk (m²/s³).
+    """
+
+    running_rms: np.ndarray
+    dose_increment: np.ndarray
+
+
+class RunningRMSMeter:
+    """Exponential running r.m.s. of a weighted signal (ISO 2631-1 §6.3.1, eq. 4) and its maximum (MTVV).
+
+    Parameters
+    ----------
+    fs : float
+        Sampling rate of the chunks in Hz.
+    shape : tuple of int
+        Leading shape ``(N, ...)`` of every chunk.
+    weighting : str
+        Frequency weighting (``"Wk"``, ``"Wd"``, ...).
+    tau : float
+        Integration time τ in s (ISO "slow": 1 s).
+    """
+
+    def __init__(self, fs: float, shape: Sequence[int], weighting: str, tau: float = 1.0) -> None:
+        self.fs = _check_fs(fs)
+        self.shape = _check_shape(shape)
+        self.weighting = weighting
+        self.tau = _check_tau(tau)
+        self._alpha = math.exp(-1.0 / (self.fs * self.tau))
+        self._filter = WeightingFilter(weighting, self.fs, self.shape)
+        self._mean_square = np.zeros(self.shape)
+        self._peak_mean_square = np.zeros(self.shape)
+
+    def update(self, raw_chunk) -> RunningRMSStep:
+        """Filter one chunk (shape ``(*shape, n_samples)``); return the running r.m.s. and Σ a_w² Δt."""
+        a_w = self._filter.process(_check_chunk(raw_chunk, self.shape, "raw_chunk"))
+        squared = a_w * a_w
+        running = _exponential_mean_square(squared, self._mean_square, self._alpha)
+        self._mean_square = running[..., -1].copy()
+        np.maximum(self._peak_mean_square, running.max(axis=-1), out=self._peak_mean_square)
+        return RunningRMSStep(running_rms=np.sqrt(self._mean_square), dose_increment=squared.sum(axis=-1) / self.fs)
+
+    @property
+    def running_rms(self) -> np.ndarray:
+        """Current exponential running r.m.s., shape ``shape``."""
+        return np.sqrt(self._mean_square)
+
+    @property
+    def mtvv(self) -> np.ndarray:
+        """Maximum of the running r.m.s. since the last reset (ISO 2631-1 eq. 5), shape ``shape``."""
+        return np.sqrt(self._peak_mean_square)
+
+    def reset(self, mask=None) -> None:
+        """Restart the filter and the running values, for all vehicles or those where ``mask`` is True."""
+        mask = _check_mask(mask, self.shape[0])
+        self._filter.reset(_filter_mask(mask, self.shape))
+        selected = slice(None) if mask is None else mask
+        self._mean_square[selected] = 0.0
+        self._peak_mean_square[selected] = 0.0
+
+
+class ComfortStep(NamedTuple):
+    """What one chunk gives a :class:`ComfortMeter`.
+
+    Attributes
+    ----------
+    total_mean_square : ndarray
+        Σ_i k_i² y_i at the chunk's last sample: the running total-value mean square a_v² (m²/s⁴).
+    dose_increment : ndarray
+        Σ_i k_i² Σ_n a_w,i[n]² Δt over the chunk (m²/s³): the time integral of a_v², additive over steps.
+    """
+
+    total_mean_square: np.ndarray
+    dose_increment: np.ndarray
+
+
+class ComfortMeter:
+    """Running ISO 2631-1 total value of several axes of one multiplying-factor preset (§6.5, eq. 9).
+
+    Each axis is weighted by the weighting its preset names; the axes that share a weighting run as one
+    batched filter. Chunks stack the axes on the second-to-last dimension, in the order of :attr:`axes`.
+
+    Parameters
+    ----------
+    fs : float
+        Sampling rate of the chunks in Hz.
+    shape : tuple of int
+        Leading shape ``(N, ...)``; a chunk has shape ``(*shape, len(axes), n_samples)``.
+    preset : str or mapping
+        Preset name (``"iso_comfort"``, ``"bus_study"``, ``"health"``) or mapping axis -> AxisFactor.
+    axes : sequence of str, optional
+        Axes of the preset to meter (default: all of them), e.g. ``("seat_x", "seat_y", "seat_z")``.
+    tau : float
+        Integration time τ of the exponential running mean square, in s.
+    """
+
+    def __init__(self, fs: float, shape: Sequence[int], preset: str | Mapping[str, AxisFactor] = "iso_comfort",
+                 axes: Sequence[str] | None = None, tau: float = 1.0) -> None:
+        self.fs = _check_fs(fs)
+        self.shape = _check_shape(shape)
+        self.tau = _check_tau(tau)
+        factors = resolve_preset(preset)
+        self.axes = tuple(factors) if axes is None else tuple(axes)
+        unknown = [axis for axis in self.axes if axis not in factors]
+        if unknown or not self.axes or len(set(self.axes)) != len(self.axes):
+            raise ValueError(
+                f"axes must be distinct axes of the preset, got {list(self.axes)}; accepted: {', '.join(factors)}"
+            )
+        self.factors = {axis: factors[axis] for axis in self.axes}
+        self._k_squared = np.array([factor.k**2 for factor in self.factors.values()])
+        self._alpha = math.exp(-1.0 / (self.fs * self.tau))
+        weightings = [factor.weighting for factor in self.factors.values()]
+        # one filter per distinct weighting, over the axes that use it
+        self._groups = [
+            (np.array([i for i, w in enumerate(weightings) if w == name]),
+             WeightingFilter(name, self.fs, (*self.shape, weightings.count(name))))
+            for name in dict.fromkeys(weightings)
+        ]
+        self._axis_mean_square = np.zeros((*self.shape, len(self.axes)))
+
+    def update(self, raw_chunk) -> ComfortStep:
+        """Filter one chunk of shape ``(*shape, len(axes), n_samples)`` (m/s², rad/s² for rotations)."""
+        chunk = _check_chunk(raw_chunk, (*self.shape, len(self.axes)), "raw_chunk")
+        a_w = np.empty_like(chunk)
+        for indices, weighting_filter in self._groups:  # at most one pass per weighting (Wk, Wd, Wc, We)
+            a_w[..., indices, :] = weighting_filter.process(chunk[..., indices, :])
+        squared = a_w * a_w
+        running = _exponential_mean_square(squared, self._axis_mean_square, self._alpha)
+        self._axis_mean_square = running[..., -1].copy()
+        # ISO 2631-1 eq. 9: a_v² = Σ k_i² a_w,i²
+        return ComfortStep(
+            total_mean_square=self._axis_mean_square @ self._k_squared,
+            dose_increment=(squared.sum(axis=-1) @ self._k_squared) / self.fs,
+        )
+
+    @property
+    def axis_mean_square(self) -> np.ndarray:
+        """Running mean square per axis (unscaled by k), shape ``(*shape, len(axes))``."""
+        return self._axis_mean_square.copy()
+
+    @property
+    def total_mean_square(self) -> np.ndarray:
+        """Current running a_v² = Σ k_i² y_i in m²/s⁴, shape ``shape``."""
+        return self._axis_mean_square @ self._k_squared
+
+    def reset(self, mask=None) -> None:
+        """Restart filters and running values, for all vehicles or those where ``mask`` (shape (N,)) is True."""
+        mask = _check_mask(mask, self.shape[0])
+        for _, weighting_filter in self._groups:
+            weighting_filter.reset(_filter_mask(mask, weighting_filter.shape))
+        self._axis_mean_square[slice(None) if mask is None else mask] = 0.0
