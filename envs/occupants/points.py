@@ -105,6 +105,25 @@ class OccupantPoints:
     body_to_occupant: np.ndarray
     seat_index: np.ndarray
 
+    @property
+    def rotation_columns(self) -> np.ndarray:
+        """Body-to-occupant rotations as one (3, P·3) matrix: ``v_body @ it`` gives every point's v_occupant."""
+        return self.body_to_occupant.transpose(2, 0, 1).reshape(3, -1)
+
+    @property
+    def tangential_columns(self) -> np.ndarray:
+        """(3, P·3) matrix of R_p (−[r_p]ₓ): ``α @ it`` gives every point's α × r_p in its occupant frame."""
+        x, y, z = self.positions.T
+        zero = np.zeros_like(x)
+        rows = (np.stack([zero, z, -y], -1), np.stack([-z, zero, x], -1), np.stack([y, -x, zero], -1))
+        minus_skew = np.stack(rows, axis=1)  # (P, 3, 3): −[r]ₓ α = α × r
+        return (self.body_to_occupant @ minus_skew).transpose(2, 0, 1).reshape(3, -1)
+
+    @property
+    def positions_occupant(self) -> np.ndarray:
+        """Point positions expressed in their occupant frames, shape (P, 3) [m]."""
+        return np.einsum("pij,pj->pi", self.body_to_occupant, self.positions)
+
     @classmethod
     def from_configs(cls, points: Sequence[OccupantPoint]) -> OccupantPoints:
         """Stack point configs; a point adds seat heave only if it is on a ``"seat"`` surface with a seat."""
@@ -196,27 +215,26 @@ def occupant_motion(
             f"(accepted 0..{n_seats - 1}, or None)"
         )
 
-    r = points.positions  # (P, 3)
-    omega_p = omega[..., None, :]  # (*lead, 1, 3)
-    # Rigid body: a_point = a_cog + α × r + ω × (ω × r)   (bus13dof.md, contradiction 3)
-    tangential = np.cross(alpha[..., None, :], r)
-    centripetal = np.cross(omega_p, np.cross(omega_p, r))
+    n_points = points.positions.shape[0]
+    # Rigid body, body frame: a_point = a_cog + α × r + ω × (ω × r)   (bus13dof.md, contradiction 3),
+    # with ω × (ω × r) = ω (ω·r) − r |ω|². Rotated to each occupant frame by one matrix product over all
+    # points: (*lead, 3) @ (3, P·3); α × r = −[r]ₓ α folds into the rotation as R_p (−[r_p]ₓ).
     up = gravity_up_in_body(np.asarray(outputs.roll), np.asarray(outputs.pitch))  # (*lead, 3)
-    force_body = accel_cog[..., None, :] + tangential + centripetal + gravity * up[..., None, :]
-    # Sprung seat: occupant-mass heave acceleration relative to the seat base, along body z.
+    translational = accel_cog + gravity * up
+    rotate = points.rotation_columns
+    omega_occupant = (omega @ rotate).reshape(*lead, n_points, 3)
+    alpha_occupant = (alpha @ rotate).reshape(*lead, n_points, 3)
+    force = (translational @ rotate + alpha @ points.tangential_columns).reshape(*lead, n_points, 3)
+    omega_dot_r = omega @ points.positions.T  # (*lead, P)
+    omega_squared = np.einsum("...i,...i->...", omega, omega)
+    force += omega_occupant * omega_dot_r[..., None] - points.positions_occupant * omega_squared[..., None, None]
+    # Sprung seat: occupant-mass heave acceleration relative to the seat base, along body z (= occupant z).
     on_seat = points.seat_index >= 0
     if on_seat.any():
-        heave = np.zeros((*lead, r.shape[0]))
-        heave[..., on_seat] = seat_accel[..., points.seat_index[on_seat]]
-        force_body[..., 2] += heave
-
-    def to_occupant(vectors: np.ndarray) -> np.ndarray:
-        return np.einsum("pij,...pj->...pi", points.body_to_occupant, vectors)
-
-    shape = (*lead, r.shape[0], 3)
+        force[..., on_seat, 2] += seat_accel[..., points.seat_index[on_seat]]
     return OccupantMotion(
-        specific_force=to_occupant(force_body),
-        angular_velocity=to_occupant(np.broadcast_to(omega_p, shape)),
-        angular_acceleration=to_occupant(np.broadcast_to(alpha[..., None, :], shape)),
+        specific_force=force,
+        angular_velocity=omega_occupant,
+        angular_acceleration=alpha_occupant,
         gravity=float(gravity),
     )
