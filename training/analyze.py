@@ -4,8 +4,9 @@ The CSV has a header row, a time column ``time`` or ``t`` in s (or pass ``--fs``
 columns ``<location>_<axis>``: location ``seat``, ``backrest`` or ``floor`` (alias ``feet``), axis
 ``x``, ``y``, ``z`` (m/s²) or ``roll``, ``pitch``, ``yaw`` (angular acceleration, rad/s²). Each column is
 frequency-weighted with the weighting its multiplying-factor preset names (ISO 2631-1 §8.2, spec §3.2),
-by the analog response applied per FFT bin (exact at every bin below fs/2; the record is treated as
-periodic). The report gives, per location and axis, the weighted r.m.s., MTVV, VDV and crest factor;
+by the analog response applied per FFT bin (exact at every bin below fs/2), by default as a filter
+started from rest at the first sample (``--weighting-start periodic`` treats the record as periodic).
+The report gives, per location and axis, the weighted r.m.s., MTVV, VDV and crest factor;
 per location the total value a_v with its Annex C comfort reactions and the motion sickness dose value
 MSDV_z (Wf on the location's z column) with the percentage who may vomit (ISO 2631-1 Annex D); and the
 overall a_v. It prints a table and writes ``report.json`` and ``report.png`` into ``--out``
@@ -39,6 +40,10 @@ MIN_DURATION_S = 2.0  # two integration times of the 1-s running r.m.s. (MTVV)
 MIN_SAMPLES = 16
 TIME_STEP_TOLERANCE = 0.01  # relative deviation of one time step from the mean step
 SICKNESS_WEIGHTING = "Wf"  # ISO 2631-1 Annex D: MSDV_z is Wf-weighted vertical acceleration
+WEIGHTING_STARTS = ("at_rest", "periodic")
+# Zeros appended before the FFT weighting: the slowest Annex A poles (Wf, ≈ 0.35 s⁻¹ decay) fall by
+# e^-21 ≈ 1e-9 in 60 s, so the impulse response does not wrap onto the record's start.
+REST_PADDING_S = 60.0
 REPORT_JSON = "report.json"
 REPORT_PNG = "report.png"
 
@@ -213,12 +218,30 @@ def _check_sampling_rate(record: DriveRecord, weightings: Mapping[str, str]) -> 
             )
 
 
-def _weight_by_group(signals: Mapping[str, np.ndarray], weightings: Mapping[str, str], fs: float) -> dict:
+def _weight_columns(samples: np.ndarray, fs: float, name: str, start: str) -> np.ndarray:
+    """Weight rows of ``samples`` (time last) by the analog response per FFT bin.
+
+    ``start="at_rest"``: the record's mean is removed (W(0) = 0, so it carries no weighted content) and
+    :data:`REST_PADDING_S` of zeros are appended before the FFT, which turns the circular convolution into
+    the linear one: the output is the analog filter started from rest at the first sample, like a meter
+    switched on there (start-up transient at the beginning, no wrap-around at the end).
+    ``start="periodic"``: plain circular weighting, exact for a record of whole periods.
+    """
+    if start == "periodic":
+        return weight(samples, fs, name, axis=-1, method="fft")
+    n_samples = samples.shape[-1]
+    padding = np.zeros((*samples.shape[:-1], round(REST_PADDING_S * fs)))
+    centred = samples - samples.mean(axis=-1, keepdims=True)
+    return weight(np.concatenate([centred, padding], axis=-1), fs, name, axis=-1, method="fft")[..., :n_samples]
+
+
+def _weight_by_group(signals: Mapping[str, np.ndarray], weightings: Mapping[str, str], fs: float,
+                     start: str) -> dict:
     """Weighted signals; the columns that share a weighting are filtered as one stacked array."""
     weighted = {}
     for name in dict.fromkeys(weightings.values()):
         axes = [axis for axis, weighting in weightings.items() if weighting == name]
-        stacked = weight(np.stack([signals[axis] for axis in axes]), fs, name, axis=-1, method="fft")
+        stacked = _weight_columns(np.stack([signals[axis] for axis in axes]), fs, name, start)
         weighted.update(zip(axes, stacked, strict=True))
     return weighted
 
@@ -229,7 +252,7 @@ def _finite_or_none(value) -> float | None:
 
 
 def analyze_drive(record: DriveRecord, preset: str = "iso_comfort", tau: float = 1.0,
-                  running_method: str = "linear") -> DriveAnalysis:
+                  running_method: str = "linear", start: str = "at_rest") -> DriveAnalysis:
     """ISO 2631-1 statistics of a drive record (see the module docstring for what is reported).
 
     Parameters
@@ -243,7 +266,12 @@ def analyze_drive(record: DriveRecord, preset: str = "iso_comfort", tau: float =
         Integration time of the running r.m.s. behind MTVV, in s.
     running_method : {"linear", "exponential"}
         Running r.m.s. form behind MTVV.
+    start : {"at_rest", "periodic"}
+        How the weighting treats the record's ends (see :func:`_weight_columns`): filter started from
+        rest at the first sample (default), or the record taken as one period of a periodic signal.
     """
+    if start not in WEIGHTING_STARTS:
+        raise ValueError(f"start must be one of {WEIGHTING_STARTS}, got {start!r}")
     factors = metrics.resolve_preset(preset)
     outside = [record.columns[axis] for axis in record.signals if axis not in factors]
     if outside:
@@ -255,8 +283,8 @@ def analyze_drive(record: DriveRecord, preset: str = "iso_comfort", tau: float =
     sickness_axes = [axis for axis in record.signals if axis.endswith("_z")]
     _check_sampling_rate(record, weightings)
     _check_sampling_rate(record, dict.fromkeys(sickness_axes, SICKNESS_WEIGHTING))
-    weighted = _weight_by_group(record.signals, weightings, fs)
-    sickness = _weight_by_group(record.signals, dict.fromkeys(sickness_axes, SICKNESS_WEIGHTING), fs)
+    weighted = _weight_by_group(record.signals, weightings, fs, start)
+    sickness = _weight_by_group(record.signals, dict.fromkeys(sickness_axes, SICKNESS_WEIGHTING), fs, start)
 
     locations = {}
     for location in metrics.LOCATIONS:
@@ -302,7 +330,7 @@ def analyze_drive(record: DriveRecord, preset: str = "iso_comfort", tau: float =
         "n_samples": record.n_samples,
         "duration_s": record.duration_s,
         "preset": preset,
-        "weighting_method": "fft",
+        "weighting_method": f"analog response per FFT bin, {start}",
         "band_limit_hz": fs / 2,
         "running_rms": {"method": running_method, "tau_s": tau},
         "locations": locations,
@@ -376,6 +404,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--tau", type=float, default=1.0, help="running r.m.s. integration time in s (default 1)")
     parser.add_argument("--running-rms", choices=metrics.RUNNING_RMS_METHODS, default="linear",
                         help="running r.m.s. form behind MTVV (default: linear)")
+    parser.add_argument("--weighting-start", choices=WEIGHTING_STARTS, default="at_rest",
+                        help="at_rest: weighting filters start from rest at the first sample, like a meter "
+                        "(default); periodic: the record is one period of a periodic signal (exact for whole "
+                        "periods, wraps the end onto the start otherwise)")
     parser.add_argument("--no-plot", action="store_true", help="write report.json only")
     parser.set_defaults(func=run)
 
@@ -383,7 +415,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     """Analyse ``args.csv``; print the table and write the report files. Returns the exit code 0."""
     record = read_drive_csv(args.csv, fs=args.fs)
-    analysis = analyze_drive(record, preset=args.preset, tau=args.tau, running_method=args.running_rms)
+    analysis = analyze_drive(record, preset=args.preset, tau=args.tau, running_method=args.running_rms,
+                             start=args.weighting_start)
     report_text = json.dumps(analysis.report, indent=2, allow_nan=False) + "\n"
     png = None
     if not args.no_plot:

@@ -52,7 +52,7 @@ def expected_seat_z_rms():
 
 def test_report_numbers_match_closed_form(drive_csv, tmp_path, capsys):
     out = tmp_path / "out"
-    assert main(["analyze", str(drive_csv), "--out", str(out), "--no-plot"]) == 0
+    assert main(["analyze", str(drive_csv), "--out", str(out), "--no-plot", "--weighting-start", "periodic"]) == 0
     report = json.loads((out / "report.json").read_text())
     assert report["fs_hz"] == pytest.approx(FS) and report["duration_s"] == pytest.approx(DURATION)
     seat, backrest, floor = (report["locations"][name] for name in ("seat", "backrest", "floor"))
@@ -91,6 +91,31 @@ def test_report_numbers_match_closed_form(drive_csv, tmp_path, capsys):
     printed = capsys.readouterr().out
     assert f"{seat['axes']['z']['rms']:.4f}" in printed and "MSDV_z" in printed and "uncomfortable" in printed
     assert "report.json" in printed
+
+
+def test_filter_started_at_rest_differs_only_by_the_start_up_transient(drive_csv, tmp_path):
+    # The default weighting starts from rest: over 60 s the 5 Hz and 1 Hz r.m.s. change by well under 1 %,
+    # and the record's end does not wrap onto its start.
+    out = tmp_path / "out"
+    assert main(["analyze", str(drive_csv), "--out", str(out), "--no-plot"]) == 0
+    report = json.loads((out / "report.json").read_text())
+    assert report["weighting_method"].endswith("at_rest")
+    seat = report["locations"]["seat"]
+    assert seat["axes"]["z"]["rms"] == pytest.approx(expected_seat_z_rms(), rel=5e-3)
+    assert seat["axes"]["y"]["rms"] == pytest.approx(0.4 * WD_1, rel=5e-3)
+    assert seat["msdv_z"] == pytest.approx(0.5 * WF_0P2 * math.sqrt(DURATION), rel=0.03)
+
+
+def test_record_of_a_fraction_of_a_period_has_no_wrap_around_spike(tmp_path):
+    # 0.125 Hz for 60 s is 7.5 periods: circular weighting jumps at the wrap, the at-rest filter does not.
+    path = write_csv(tmp_path / "drive.csv", {"seat_y": [(0.9, 0.125)]})
+    axis = {}
+    for start in ("periodic", "at_rest"):
+        out = tmp_path / start
+        assert main(["analyze", str(path), "--out", str(out), "--no-plot", "--weighting-start", start]) == 0
+        axis[start] = json.loads((out / "report.json").read_text())["locations"]["seat"]["axes"]["y"]
+    assert axis["periodic"]["crest_factor"] > 1.5 * axis["at_rest"]["crest_factor"]
+    assert axis["periodic"]["basic_method_insufficient"] and not axis["at_rest"]["basic_method_insufficient"]
 
 
 def test_fs_option_replaces_a_time_column_and_bus_study_preset(tmp_path):
