@@ -1,0 +1,37 @@
+# Ford Escort: CommonRoad parameter set 1 (DOT vehicle data), read from the installed package
+# commonroad-vehicle-models (vehiclemodels/parameters). Springs and dampers are per wheel, unsprung
+# masses per axle (spec/car_and_powertrain.md, verified table).
+name: commonroad_ford_escort
+description: "Ford Escort, CommonRoad vehicle parameter set 1; for the cross-check with CommonRoad's single-track model"
+sprung_mass: {value: 1094.542720290477, unit: 'kg', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), m_s"}
+unsprung_mass_front_axle: {value: 65.67256321742863, unit: 'kg', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), m_uf"}
+unsprung_mass_rear_axle: {value: 65.67256321742863, unit: 'kg', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), m_ur"}
+cog_to_front_axle: {value: 0.88392, unit: 'm', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), a"}
+cog_to_rear_axle: {value: 1.50876, unit: 'm', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), b"}
+sprung_cog_height: {value: 0.59436, unit: 'm', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), h_s"}
+roll_centre_height_front: {value: 0.0, unit: 'm', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), h_raf"}
+roll_centre_height_rear: {value: 0.0, unit: 'm', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), h_rar"}
+wheel_radius: {value: 0.344, unit: 'm', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), R_w"}
+roll_inertia: {value: 244.04723069965206, unit: 'kg m^2', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), I_Phi_s"}
+pitch_inertia: {value: 1342.2597688480864, unit: 'kg m^2', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), I_y_s"}
+yaw_inertia: {value: 1538.8533713561394, unit: 'kg m^2', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), I_z"}
+track_front: {value: 1.389888, unit: 'm', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), T_f"}
+track_rear: {value: 1.423416, unit: 'm', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), T_r"}
+spring_rate_front: {value: 21898.332429625985, unit: 'N/m', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), K_sf"}
+spring_rate_rear: {value: 21898.332429625985, unit: 'N/m', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), K_sr"}
+damping_front: {value: 1459.3902937206362, unit: 'N s/m', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), K_sdf"}
+damping_rear: {value: 1459.3902937206362, unit: 'N s/m', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), K_sdr"}
+anti_roll_stiffness_front: {value: 12880.270509148304, unit: 'N m/rad', tag: computed, source: "-K_tsf of CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort) (negative there means restoring, vehicle_dynamics_mb.py)"}
+anti_roll_stiffness_rear: {value: -0.0, unit: 'N m/rad', tag: computed, source: "-K_tsr of CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort) (negative there means restoring, vehicle_dynamics_mb.py)"}
+tyre_radial_stiffness: {value: 189785.5477234252, unit: 'N/m', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_vehicle1.yaml (DOT data, Ford Escort), K_zt"}
+cornering_stiffness_per_load_front: {value: 21.92, unit: '1/rad', tag: computed, source: "mu*C_S = -p_ky1 of CommonRoad parameters_tire.yaml (vehicle_dynamics_st.py: C_alpha = mu C_S F_z)"}
+cornering_stiffness_per_load_rear: {value: 21.92, unit: '1/rad', tag: computed, source: "mu*C_S = -p_ky1 of CommonRoad parameters_tire.yaml (vehicle_dynamics_st.py: C_alpha = mu C_S F_z)"}
+friction_coefficient: {value: 1.0489, unit: '-', tag: verified, source: "CommonRoad vehicle models 3.0, parameters_tire.yaml, p_dy1 (mu in vehicle_dynamics_st.py)"}
+rolling_resistance_coefficient: {value: 0.012, unit: '-', tag: estimate, source: "estimate, passenger-car tyre on asphalt (CommonRoad has none)"}
+drag_coefficient: {value: 0.35, unit: '-', tag: estimate, source: "estimate for the body style (CommonRoad has none); used by the aero model"}
+frontal_area: {value: 1.99, unit: 'm^2', tag: estimate, source: "estimate, 0.85 x CommonRoad width w x body height"}
+seats:  # seat-base points from the sprung CoG, body frame (x forward, y left, z up) [m]; estimate
+  - {x: 0.05, y: 0.37, z: -0.05}
+  - {x: 0.05, y: -0.37, z: -0.05}
+  - {x: -0.85, y: 0.37, z: -0.05}
+  - {x: -0.85, y: -0.37, z: -0.05}

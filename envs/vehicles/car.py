@@ -1,0 +1,654 @@
+"""Passenger-car ride-and-handling model, batched over N vehicles (spec ``car_and_powertrain.md``, car scope).
+
+Two coupled parts, advanced together in one substep of ``dt`` seconds:
+
+* **Handling** — a single-track (bicycle) model in the body frame with states v_x, v_y, ω_z:
+
+      m (v̇_x − v_y ω_z) = F_xf cos δ − F_yf sin δ + F_xr − ½ ρ C_D A v_x² − F_roll − m g sin γ + F_aero,x
+      m (v̇_y + v_x ω_z) = F_xf sin δ + F_yf cos δ + F_yr + F_aero,y
+      I_z ω̇_z           = l_f (F_xf sin δ + F_yf cos δ) − l_r F_yr + M_aero,z
+
+  (Jacobson et al., Chalmers *Vehicle Dynamics Compendium*, single-track model; γ the grade angle).
+  Each axle's lateral force is the sum of two brush tyres (:mod:`.tyres`) at the axle slip angle
+  but at their own wheel loads, so lateral load transfer reduces the axle's grip as it saturates.
+  Cornering stiffness is proportional to load, C_α = c_α F_z with c_α per axle (CommonRoad's convention,
+  ``vehicle_dynamics_st.py``: C_α = μ C_S F_z). Longitudinal force per axle comes from the
+  powertrain and brakes, shared equally by the two wheels and limited to ±0.99 μ F_z each (braking
+  force is cut to what just stops the car, so brakes hold a standing car and never reverse it); the
+  lateral friction left to a wheel follows the friction ellipse, μ_y = μ √(1 − (F_x / μ F_z)²).
+  v_y and ω_z are integrated linearly implicitly (backward Euler with the linear-tyre Jacobian,
+  stable at any speed), v_x explicitly and never below zero (the car does not reverse). Below
+  ``low_speed`` the slip angle uses ``low_speed`` as its denominator, so a standing car has no
+  spurious yaw; the wheels' lateral velocity is taken relative to the ground (deck sway).
+
+* **Ride** — the sprung body's heave, roll and pitch on four corner suspensions with four
+  unsprung masses (7 vertical DOF), assembled from an element list with :mod:`.multibody`
+  (suspension spring-dampers, anti-roll bars as rotational springs, tyre radial springs to the
+  road under each wheel) and advanced with the exact zero-order-hold discretisation of
+  :mod:`.discretise`. Ride states are deviations from static equilibrium. The body is excited by
+  the road and by the handling part through the inertial loads at the CoG:
+
+      roll moment   M_x = (h_s − h_rc)(m_s a_y − F_aero,y) + M_aero,x      (about the roll axis)
+      pitch moment  M_y = h_s (F_aero,x − m_s (a_x + g sin γ)) + M_aero,y  (pitch centre at the ground)
+      heave force   F_z = F_aero,z
+
+  and gravity's destabilising moments m_s g (h_s − h_rc) φ and m_s g h_s θ enter the stiffness.
+
+**Load transfer and how the parts couple.** A wheel's vertical load is
+
+    F_z = F_z,static + ΔF_z,geometric(a_x, a_y) + k_t (z_road − z_wheel)
+
+The last term, the dynamic tyre force of the ride model, carries the elastic load transfer (the
+roll and pitch moments above reach the ground through the springs) and the road excitation. The
+geometric term is the part that does not pass through the springs: the lateral link force at
+the roll-centre height, (m_s a_y − F_aero,y) share_i h_rc,i / t_i, and the unsprung masses'
+inertia, m_u,i a_y r_w / t_i laterally and m_u (a_x + g sin γ) r_w / L longitudinally. In steady
+state the two add up to the textbook totals m a_y h_cg / t and m a_x h_cg / L. The geometric term
+uses the accelerations of the previous substep (carried in the state), which breaks the
+algebraic loop loads → tyre forces → accelerations at the cost of a one-substep (5 ms) lag.
+
+Frames and signs follow :mod:`.protocol`. The state array is (N, 19), columns :data:`STATE_NAMES`.
+``CarModel.substep`` / ``substeps`` run one numba-compiled kernel (loops over time and vehicles
+inside), ``substep_reference`` / ``substeps_reference`` the same equations in batched numpy;
+tests show that they agree.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from functools import cached_property
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+from kinetosis.envs.config import FrozenModel, load_yaml, resolve_config, tagged
+from kinetosis.envs.vehicles.discretise import discretise_zoh
+from kinetosis.envs.vehicles.multibody import Body, Element, LinearSystem, assemble
+from kinetosis.envs.vehicles.protocol import ChassisInputs, ChassisOutputs
+from kinetosis.envs.vehicles.tyres import brush_lateral_force, brush_lateral_force_scalar
+from numba import njit
+from pydantic import Field, PositiveFloat, model_validator
+
+GRAVITY = 9.81
+"""Gravitational acceleration [m/s²]."""
+
+NonNegativeFloat = Annotated[float, Field(ge=0.0)]
+Coefficient = Annotated[float, Field(gt=0.0, le=2.0)]
+
+WHEEL_NAMES = ("fl", "fr", "rl", "rr")
+RIDE_COORDINATES = ("body.heave", "body.roll", "body.pitch") + tuple(f"wheel_{w}.heave" for w in WHEEL_NAMES)
+STATE_NAMES = (
+    "speed",  # v_x [m/s]
+    "lateral_velocity",  # v_y [m/s], inertial, body frame
+    "yaw_rate",  # ω_z [rad/s]
+    "accel_x_last",  # a_x of the last substep [m/s²], for the geometric load transfer
+    "accel_y_last",  # a_y of the last substep [m/s²]
+    *(f"{name}.displacement" for name in RIDE_COORDINATES),  # from static equilibrium [m or rad]
+    *(f"{name}.velocity" for name in RIDE_COORDINATES),
+)
+N_STATES = len(STATE_NAMES)
+_RIDE = 5  # first ride column
+_N_RIDE_INPUTS = 11  # road z (4), road ż (4), body heave force, roll moment, pitch moment
+
+# Index of each scalar in the packed parameter vector handed to the kernel.
+(P_MASS, P_SPRUNG, P_UNSPRUNG_F, P_UNSPRUNG_R, P_LF, P_LR, P_HS, P_HRC_F, P_HRC_R, P_HRC, P_RW, P_IZ, P_TF, P_TR,
+ P_KT, P_CA_FRONT, P_CA_REAR, P_MU, P_CRR, P_DRAG, P_LOW_SPEED) = range(21)
+_N_PARAMS = 21
+_INPUT_FIELDS = tuple(field.name for field in dataclasses.fields(ChassisInputs))  # kernel argument order
+
+
+class SeatPosition(FrozenModel):
+    """A seat-base point from the sprung-body CoG, body frame (x forward, y left, z up) [m]."""
+
+    x: float
+    y: float
+    z: float
+
+
+class CarParams(FrozenModel):
+    """Parameters of one car (``configs/vehicles/car_*.yaml``); springs and dampers per wheel, unsprung per axle."""
+
+    name: str
+    description: str
+    sprung_mass: tagged(PositiveFloat)  # m_s [kg]
+    unsprung_mass_front_axle: tagged(PositiveFloat)  # both front wheels [kg]
+    unsprung_mass_rear_axle: tagged(PositiveFloat)  # [kg]
+    cog_to_front_axle: tagged(PositiveFloat)  # l_f [m]
+    cog_to_rear_axle: tagged(PositiveFloat)  # l_r [m]
+    sprung_cog_height: tagged(PositiveFloat)  # h_s above ground [m]
+    roll_centre_height_front: tagged(NonNegativeFloat)  # [m]
+    roll_centre_height_rear: tagged(NonNegativeFloat)  # [m]
+    wheel_radius: tagged(PositiveFloat)  # r_w, also the unsprung CoG height [m]
+    roll_inertia: tagged(PositiveFloat)  # I_x of the sprung body [kg m²]
+    pitch_inertia: tagged(PositiveFloat)  # I_y of the sprung body [kg m²]
+    yaw_inertia: tagged(PositiveFloat)  # I_z of the whole car [kg m²]
+    track_front: tagged(PositiveFloat)  # [m]
+    track_rear: tagged(PositiveFloat)  # [m]
+    spring_rate_front: tagged(PositiveFloat)  # wheel rate per wheel [N/m]
+    spring_rate_rear: tagged(PositiveFloat)  # [N/m]
+    damping_front: tagged(NonNegativeFloat)  # per wheel [N s/m]
+    damping_rear: tagged(NonNegativeFloat)  # [N s/m]
+    anti_roll_stiffness_front: tagged(NonNegativeFloat)  # per axle [N m/rad]
+    anti_roll_stiffness_rear: tagged(NonNegativeFloat)  # [N m/rad]
+    tyre_radial_stiffness: tagged(PositiveFloat)  # per tyre [N/m]
+    cornering_stiffness_per_load_front: tagged(PositiveFloat)  # c_α = C_α / F_z per tyre [1/rad]
+    cornering_stiffness_per_load_rear: tagged(PositiveFloat)  # [1/rad]
+    friction_coefficient: tagged(Coefficient)  # peak μ [-]
+    rolling_resistance_coefficient: tagged(Annotated[float, Field(ge=0.0, le=0.1)])  # c_rr [-]
+    drag_coefficient: tagged(Annotated[float, Field(gt=0.0, le=2.0)])  # C_D [-]
+    frontal_area: tagged(PositiveFloat)  # A [m²]
+    seats: tuple[SeatPosition, ...] = ()
+
+    @model_validator(mode="after")
+    def _roll_centres_below_cog(self) -> CarParams:
+        for axle in ("front", "rear"):
+            height = getattr(self, f"roll_centre_height_{axle}")
+            if height >= self.sprung_cog_height:
+                raise ValueError(
+                    f"roll_centre_height_{axle} = {height} m must lie below sprung_cog_height = "
+                    f"{self.sprung_cog_height} m"
+                )
+        return self
+
+    @property
+    def wheelbase(self) -> float:
+        """L = l_f + l_r [m]."""
+        return self.cog_to_front_axle + self.cog_to_rear_axle
+
+    @property
+    def unsprung_mass(self) -> float:
+        """Both axles [kg]."""
+        return self.unsprung_mass_front_axle + self.unsprung_mass_rear_axle
+
+    @property
+    def mass(self) -> float:
+        """Total mass m = m_s + m_u,f + m_u,r [kg]."""
+        return self.sprung_mass + self.unsprung_mass
+
+    @property
+    def roll_axis_height(self) -> float:
+        """Roll-axis height below the CoG, interpolated between the axles' roll centres [m]."""
+        return (self.roll_centre_height_front * self.cog_to_rear_axle
+                + self.roll_centre_height_rear * self.cog_to_front_axle) / self.wheelbase
+
+    @property
+    def static_wheel_loads(self) -> np.ndarray:
+        """Static tyre loads (4,) fl, fr, rl, rr [N]: the sprung weight split by l_r/L, l_f/L, plus unsprung."""
+        front = 0.5 * (self.sprung_mass * self.cog_to_rear_axle / self.wheelbase + self.unsprung_mass_front_axle)
+        rear = 0.5 * (self.sprung_mass * self.cog_to_front_axle / self.wheelbase + self.unsprung_mass_rear_axle)
+        return GRAVITY * np.array([front, front, rear, rear])
+
+
+def load_car_params(name_or_path: str | Path) -> CarParams:
+    """Load a shipped car (``"saloon"``, ``"suv"``, ``"pod"``, ``"commonroad_bmw_320i"``...) or a YAML file."""
+    candidate = Path(name_or_path)
+    if not candidate.is_file() and not str(name_or_path).startswith("car_"):
+        name_or_path = f"car_{name_or_path}"
+    return load_yaml(resolve_config(name_or_path, "vehicles"), CarParams)
+
+
+def ride_system(params: CarParams) -> LinearSystem:
+    """The 7-DOF ride model M q̈ + C q̇ + K q = K_u z_road + C_u ż_road + Q, assembled from elements.
+
+    Coordinates :data:`RIDE_COORDINATES`; inputs ``road_fl`` ... ``road_rr``. K includes gravity's
+    destabilising roll and pitch terms −m_s g (h_s − h_rc) and −m_s g h_s.
+    """
+    p = params
+    half_front, half_rear = 0.5 * p.track_front, 0.5 * p.track_rear
+    wheel_x = (p.cog_to_front_axle, p.cog_to_front_axle, -p.cog_to_rear_axle, -p.cog_to_rear_axle)
+    wheel_y = (half_front, -half_front, half_rear, -half_rear)
+    spring = (p.spring_rate_front, p.spring_rate_front, p.spring_rate_rear, p.spring_rate_rear)
+    damper = (p.damping_front, p.damping_front, p.damping_rear, p.damping_rear)
+    unsprung = (p.unsprung_mass_front_axle / 2,) * 2 + (p.unsprung_mass_rear_axle / 2,) * 2
+    body = Body("body", p.sprung_mass, p.roll_inertia, p.pitch_inertia, ("heave", "roll", "pitch"))
+    wheels = [Body(f"wheel_{w}", m) for w, m in zip(WHEEL_NAMES, unsprung, strict=True)]
+    elements = []
+    for i, wheel in enumerate(wheels):
+        hub = wheel.point()
+        elements.append(Element(f"suspension_{WHEEL_NAMES[i]}", body.point(wheel_x[i], wheel_y[i]),
+                                spring[i], damper[i], lower=hub))
+        elements.append(Element(f"tyre_{WHEEL_NAMES[i]}", hub, p.tyre_radial_stiffness,
+                                base_input=f"road_{WHEEL_NAMES[i]}"))
+    # Anti-roll bar: torsion ½ K (φ − (z_left − z_right)/t)², body roll relative to the axle's roll.
+    for axle, (left, right, track, stiffness) in {
+        "front": (wheels[0], wheels[1], p.track_front, p.anti_roll_stiffness_front),
+        "rear": (wheels[2], wheels[3], p.track_rear, p.anti_roll_stiffness_rear),
+    }.items():
+        if stiffness > 0:
+            row = {**body.angle("roll"), left.coordinate("heave"): -1.0 / track, right.coordinate("heave"): 1.0 / track}
+            elements.append(Element(f"anti_roll_bar_{axle}", row, stiffness))
+    system = assemble([body, *wheels], elements, inputs=tuple(f"road_{w}" for w in WHEEL_NAMES))
+    stiffness = system.stiffness.copy()
+    stiffness[1, 1] -= p.sprung_mass * GRAVITY * (p.sprung_cog_height - p.roll_axis_height)  # gravity, rolled body
+    stiffness[2, 2] -= p.sprung_mass * GRAVITY * p.sprung_cog_height  # gravity, pitched body
+    return dataclasses.replace(system, stiffness=stiffness)
+
+
+@dataclasses.dataclass(frozen=True)
+class _RideMatrices:
+    """Discrete and continuous ride matrices for one dt; inputs w = [z_road (4), ż_road (4), F_z, M_x, M_y]."""
+
+    transition: np.ndarray  # Φ (14, 14)
+    input_gain: np.ndarray  # Γ (14, 11)
+    accel_state: np.ndarray  # rows of A for q̈ (7, 14)
+    accel_input: np.ndarray  # rows of B for q̈ (7, 11)
+
+
+class CarModel:
+    """A car behind the :class:`~kinetosis.envs.vehicles.protocol.VehicleModel` contract.
+
+    Parameters
+    ----------
+    params : CarParams
+        The car (see :func:`load_car_params`).
+    low_speed : float
+        Speed below which the slip-angle denominator is held at this value [m/s], > 0.
+    air_density : float
+        ρ for the still-air drag −½ ρ C_D A v_x² [kg/m³] (ISA sea level by default).
+    """
+
+    n_wheels = 4
+    n_axles = 2
+    state_names = STATE_NAMES
+
+    def __init__(self, params: CarParams, low_speed: float = 1.0, air_density: float = 1.225):
+        if not low_speed > 0:
+            raise ValueError(f"low_speed must be > 0 m/s, got {low_speed}")
+        if not air_density > 0:
+            raise ValueError(f"air_density must be > 0 kg/m³, got {air_density}")
+        self.params = params
+        self.low_speed = float(low_speed)
+        self.air_density = float(air_density)
+        self.axle_x = np.array([params.cog_to_front_axle, -params.cog_to_rear_axle])
+        self.track_width = np.array([params.track_front, params.track_rear])
+        self.seat_positions = np.array([[s.x, s.y, s.z] for s in params.seats], dtype=float).reshape(-1, 3)
+        self.mass = params.mass
+        self.ride = ride_system(params)
+        self._ride_cache: dict[float, _RideMatrices] = {}
+        self._static_wheel_loads = params.static_wheel_loads
+
+    @cached_property
+    def packed_params(self) -> np.ndarray:
+        """Scalars for the kernel, indexed by the ``P_*`` constants."""
+        p = self.params
+        packed = np.zeros(_N_PARAMS)
+        packed[[P_MASS, P_SPRUNG, P_UNSPRUNG_F, P_UNSPRUNG_R, P_LF, P_LR, P_HS, P_HRC_F, P_HRC_R, P_HRC, P_RW, P_IZ,
+                P_TF, P_TR, P_KT, P_CA_FRONT, P_CA_REAR, P_MU, P_CRR, P_DRAG, P_LOW_SPEED]] = [
+            p.mass, p.sprung_mass, p.unsprung_mass_front_axle, p.unsprung_mass_rear_axle, p.cog_to_front_axle,
+            p.cog_to_rear_axle, p.sprung_cog_height, p.roll_centre_height_front, p.roll_centre_height_rear,
+            p.roll_axis_height, p.wheel_radius, p.yaw_inertia, p.track_front, p.track_rear, p.tyre_radial_stiffness,
+            p.cornering_stiffness_per_load_front, p.cornering_stiffness_per_load_rear, p.friction_coefficient,
+            p.rolling_resistance_coefficient,
+            0.5 * self.air_density * p.drag_coefficient * p.frontal_area, self.low_speed,
+        ]
+        return packed
+
+    def ride_matrices(self, dt: float) -> _RideMatrices:
+        """Exact ZOH ride matrices for step ``dt`` [s] (computed once per dt)."""
+        if not dt > 0:
+            raise ValueError(f"dt must be > 0 s, got {dt}")
+        key = float(dt)
+        if key not in self._ride_cache:
+            a, b = self.ride.state_space()  # w = [u (4), u̇ (4), Q (7)]
+            b = b[:, :_N_RIDE_INPUTS]  # Q only on the body's heave, roll, pitch
+            transition, gain = discretise_zoh(a, b, key)
+            self._ride_cache[key] = _RideMatrices(transition, gain, a[7:].copy(), b[7:].copy())
+        return self._ride_cache[key]
+
+    def initial_state(self, n: int, speed: float | np.ndarray) -> np.ndarray:
+        """State (n, 19) at static equilibrium, running straight at ``speed`` [m/s] (≥ 0)."""
+        speed = np.broadcast_to(np.asarray(speed, dtype=float), (n,))
+        if np.any(speed < 0) or not np.all(np.isfinite(speed)):
+            raise ValueError("initial_state: speed must be finite and >= 0 m/s (the car does not reverse)")
+        state = np.zeros((n, N_STATES))
+        state[:, 0] = speed
+        return state
+
+    def _check(self, state: np.ndarray, inputs: ChassisInputs, sequence: bool) -> tuple[int, ...]:
+        lead = inputs.check(self.n_axles, self.n_wheels, sequence=sequence)
+        if np.shape(state) != (lead[0], N_STATES):
+            raise ValueError(f"state: shape {np.shape(state)}, expected ({lead[0]}, {N_STATES}) for {lead[0]} vehicles")
+        return lead
+
+    def _run(self, state: np.ndarray, fields: list[np.ndarray], dt: float, n_vehicles: int,
+             n_steps: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+        """Call the compiled kernel on inputs that carry a time axis (N, n_steps, ...)."""
+        ride = self.ride_matrices(dt)
+        outputs = _empty_outputs(n_vehicles, n_steps)
+        new_state = np.array(state, dtype=np.float64, order="C")
+        _car_kernel(new_state, *fields, float(dt), self.packed_params, self._static_wheel_loads, ride.transition,
+                    ride.input_gain, ride.accel_state, ride.accel_input, *outputs.values())
+        return new_state, outputs
+
+    def substeps(self, state: np.ndarray, inputs: ChassisInputs, dt: float,
+                 n: int) -> tuple[np.ndarray, ChassisOutputs]:
+        """Run ``n`` substeps of ``dt`` [s] in one compiled call; inputs and outputs carry a time axis (N, n, ...)."""
+        lead = self._check(state, inputs, sequence=True)
+        if lead[1] != n:
+            raise ValueError(f"substeps: inputs carry {lead[1]} steps, n = {n}")
+        fields = [np.ascontiguousarray(getattr(inputs, name), dtype=np.float64) for name in _INPUT_FIELDS]
+        new_state, outputs = self._run(state, fields, dt, lead[0], n)
+        outputs["seat_heave"] = np.zeros((lead[0], n, 0))
+        outputs["seat_heave_accel"] = np.zeros((lead[0], n, 0))
+        return new_state, ChassisOutputs(**outputs)
+
+    def substep(self, state: np.ndarray, inputs: ChassisInputs, dt: float) -> tuple[np.ndarray, ChassisOutputs]:
+        """Advance every vehicle by ``dt`` [s] (compiled path); outputs describe the end of the step."""
+        (n,) = self._check(state, inputs, sequence=False)
+        fields = []
+        for name in _INPUT_FIELDS:
+            array = np.ascontiguousarray(getattr(inputs, name), dtype=np.float64)
+            fields.append(array.reshape((n, 1) + array.shape[1:]))
+        new_state, outputs = self._run(state, fields, dt, n, 1)
+        single = {name: array[:, 0] for name, array in outputs.items()}
+        return new_state, ChassisOutputs(seat_heave=np.zeros((n, 0)), seat_heave_accel=np.zeros((n, 0)), **single)
+
+    def substep_reference(self, state: np.ndarray, inputs: ChassisInputs,
+                          dt: float) -> tuple[np.ndarray, ChassisOutputs]:
+        """:meth:`substep` in batched numpy (the reference the compiled kernel is tested against)."""
+        self._check(state, inputs, sequence=False)
+        return _reference_step(self, np.asarray(state, dtype=float), inputs, float(dt))
+
+    def substeps_reference(self, state: np.ndarray, inputs: ChassisInputs, dt: float,
+                           n: int) -> tuple[np.ndarray, ChassisOutputs]:
+        """:meth:`substeps` in numpy, one :meth:`substep_reference` per time step."""
+        self._check(state, inputs, sequence=True)
+        collected = []
+        for k in range(n):
+            step_inputs = ChassisInputs(**{f.name: getattr(inputs, f.name)[:, k]
+                                           for f in dataclasses.fields(ChassisInputs)})
+            state, outputs = self.substep_reference(state, step_inputs, dt)
+            collected.append(outputs)
+        return state, ChassisOutputs(**{name: np.stack([getattr(o, name) for o in collected], axis=1)
+                                        for name in ChassisOutputs.field_names()})
+
+    def wheel_loads(self, state: np.ndarray, inputs: ChassisInputs) -> np.ndarray:
+        """Tyre loads (N, 4) [N] for a state and the road under the wheels (static + geometric + tyre deflection)."""
+        p = self.packed_params
+        sin_grade = inputs.grade / np.sqrt(1.0 + inputs.grade**2)
+        return _wheel_loads_numpy(p, self._static_wheel_loads, state[:, 3] + GRAVITY * sin_grade,
+                                  state[:, 4], inputs.aero[:, 1], state[:, _RIDE + 3:_RIDE + 7], inputs.road_z)
+
+
+def _empty_outputs(n: int, steps: int) -> dict[str, np.ndarray]:
+    """Output arrays for the kernel, in the kernel's argument order."""
+    return {
+        "speed": np.empty((n, steps)),
+        "lateral_velocity": np.empty((n, steps)),
+        "yaw_rate": np.empty((n, steps)),
+        "accel_cog": np.empty((n, steps, 3)),
+        "angular_velocity": np.empty((n, steps, 3)),
+        "angular_acceleration": np.empty((n, steps, 3)),
+        "roll": np.empty((n, steps)),
+        "pitch": np.empty((n, steps)),
+        "wheel_loads": np.empty((n, steps, 4)),
+        "slip_angles": np.empty((n, steps, 2)),
+    }
+
+
+# ---------------------------------------------------------------------------------------------
+# numpy reference path
+# ---------------------------------------------------------------------------------------------
+
+
+def _wheel_loads_numpy(p, static, specific_ax, accel_y, aero_y, wheel_z, road_z):
+    """F_z (N, 4) = static + geometric transfer (roll-centre link force, unsprung inertia) + k_t (z_road − z_wheel)."""
+    wheelbase = p[P_LF] + p[P_LR]
+    link_force = p[P_SPRUNG] * accel_y - aero_y  # lateral force through the roll centres [N]
+    lateral_front = (link_force * p[P_LR] / wheelbase * p[P_HRC_F] + p[P_UNSPRUNG_F] * accel_y * p[P_RW]) / p[P_TF]
+    lateral_rear = (link_force * p[P_LF] / wheelbase * p[P_HRC_R] + p[P_UNSPRUNG_R] * accel_y * p[P_RW]) / p[P_TR]
+    longitudinal = 0.5 * (p[P_UNSPRUNG_F] + p[P_UNSPRUNG_R]) * specific_ax * p[P_RW] / wheelbase  # per wheel
+    geometric = np.stack([-lateral_front - longitudinal, lateral_front - longitudinal,
+                          -lateral_rear + longitudinal, lateral_rear + longitudinal], axis=1)
+    return static + geometric + p[P_KT] * (road_z - wheel_z)
+
+
+def _slip_angles_numpy(p, speed, lateral_velocity, yaw_rate, steer, ground_vy):
+    """Axle slip angles (front, rear) [rad], positive giving a leftward force (tyres.py convention)."""
+    relative_vy = lateral_velocity - ground_vy
+    front_lateral = relative_vy + p[P_LF] * yaw_rate
+    cos_steer, sin_steer = np.cos(steer), np.sin(steer)
+    wheel_forward = speed * cos_steer + front_lateral * sin_steer  # front wheel frame
+    wheel_lateral = front_lateral * cos_steer - speed * sin_steer
+    front = -np.arctan(wheel_lateral / np.maximum(wheel_forward, p[P_LOW_SPEED]))
+    rear = -np.arctan((relative_vy - p[P_LR] * yaw_rate) / np.maximum(speed, p[P_LOW_SPEED]))
+    return front, rear, np.maximum(wheel_forward, p[P_LOW_SPEED])
+
+
+def _reference_step(model: CarModel, state: np.ndarray, inputs: ChassisInputs, dt: float):
+    p = model.packed_params
+    static = model._static_wheel_loads
+    ride = model.ride_matrices(dt)
+    speed, vy, yaw_rate, ax_last, ay_last = (state[:, i] for i in range(5))
+    ride_state = state[:, _RIDE:]
+    steer = inputs.steer
+    sin_grade = inputs.grade / np.sqrt(1.0 + inputs.grade**2)
+    aero = inputs.aero
+    mass, mu = p[P_MASS], p[P_MU]
+
+    loads = _wheel_loads_numpy(p, static, ax_last + GRAVITY * sin_grade, ay_last, aero[:, 1],
+                               ride_state[:, 3:7], inputs.road_z)
+    carried = np.maximum(loads, 0.0)
+    # Longitudinal force: half an axle's force per wheel, within 0.99 μ F_z (adhesion).
+    limit = 0.99 * mu * carried
+    wheel_fx = np.clip(np.repeat(inputs.axle_force_x, 2, axis=1) * 0.5, -limit, limit)
+    cos_steer, sin_steer = np.cos(steer), np.sin(steer)
+    resistance = p[P_DRAG] * speed**2 + p[P_CRR] * carried.sum(axis=1) * np.tanh(speed / 0.1)
+    other_x = aero[:, 0] - resistance - mass * GRAVITY * sin_grade
+    tyre_x = (wheel_fx[:, 0] + wheel_fx[:, 1]) * cos_steer + wheel_fx[:, 2] + wheel_fx[:, 3]
+    # Brakes hold a car at rest but never drive it backwards: scale them to the force that just stops it.
+    holding = -mass * (speed / dt + vy * yaw_rate) - other_x
+    stopping = (speed + dt * ((tyre_x + other_x) / mass + vy * yaw_rate) < 0.0) & (tyre_x < 0.0)
+    scale = np.where(stopping, np.clip(holding / np.where(stopping, tyre_x, -1.0), 0.0, 1.0), 1.0)
+    wheel_fx = wheel_fx * scale[:, None]
+    usage = np.abs(wheel_fx) / np.maximum(mu * carried, 1e-9)
+    lateral_friction = mu * np.sqrt(1.0 - usage**2)  # friction ellipse
+    front_slip, rear_slip, front_forward = _slip_angles_numpy(p, speed, vy, yaw_rate, steer, inputs.ground_vy)
+    slip = np.stack([front_slip, front_slip, rear_slip, rear_slip], axis=1)
+    per_load = np.array([p[P_CA_FRONT], p[P_CA_FRONT], p[P_CA_REAR], p[P_CA_REAR]])
+    wheel_fy = brush_lateral_force(slip, loads, per_load * np.maximum(carried, 1.0), lateral_friction)
+    fx_front, fx_rear = wheel_fx[:, 0] + wheel_fx[:, 1], wheel_fx[:, 2] + wheel_fx[:, 3]
+    fy_front, fy_rear = wheel_fy[:, 0] + wheel_fy[:, 1], wheel_fy[:, 2] + wheel_fy[:, 3]
+    force_x = fx_front * cos_steer - fy_front * sin_steer + fx_rear + other_x
+    front_lateral_force = fx_front * sin_steer + fy_front * cos_steer
+    force_y = front_lateral_force + fy_rear + aero[:, 1]
+    moment_z = p[P_LF] * front_lateral_force - p[P_LR] * fy_rear + aero[:, 5]
+
+    new_speed = np.maximum(speed + dt * (force_x / mass + vy * yaw_rate), 0.0)
+    # Linearly implicit Euler for (v_y, ω_z): (I − dt J) Δ = dt f, J from the linear tyres C_α = c_α F_z.
+    stiffness_front = p[P_CA_FRONT] * (carried[:, 0] + carried[:, 1]) * cos_steer / front_forward
+    stiffness_rear = p[P_CA_REAR] * (carried[:, 2] + carried[:, 3]) / np.maximum(speed, p[P_LOW_SPEED])
+    j11 = -(stiffness_front + stiffness_rear) / mass
+    j12 = (-p[P_LF] * stiffness_front + p[P_LR] * stiffness_rear) / mass - speed
+    j21 = (-p[P_LF] * stiffness_front + p[P_LR] * stiffness_rear) / p[P_IZ]
+    j22 = -(p[P_LF] ** 2 * stiffness_front + p[P_LR] ** 2 * stiffness_rear) / p[P_IZ]
+    rhs_y = dt * (force_y / mass - speed * yaw_rate)
+    rhs_r = dt * (moment_z / p[P_IZ])
+    a11, a12, a21, a22 = 1.0 - dt * j11, -dt * j12, -dt * j21, 1.0 - dt * j22
+    determinant = a11 * a22 - a12 * a21
+    delta_vy = (a22 * rhs_y - a12 * rhs_r) / determinant
+    delta_r = (a11 * rhs_r - a21 * rhs_y) / determinant
+    new_vy, new_yaw_rate = vy + delta_vy, yaw_rate + delta_r
+    accel_x = (new_speed - speed) / dt - vy * yaw_rate
+    accel_y = delta_vy / dt + new_speed * new_yaw_rate
+
+    lever_roll = p[P_HS] - p[P_HRC]
+    ride_inputs = np.concatenate([
+        inputs.road_z, inputs.road_zdot,
+        np.stack([aero[:, 2],
+                  lever_roll * (p[P_SPRUNG] * accel_y - aero[:, 1]) + aero[:, 3],
+                  p[P_HS] * (aero[:, 0] - p[P_SPRUNG] * (accel_x + GRAVITY * sin_grade)) + aero[:, 4]], axis=1),
+    ], axis=1)
+    new_ride = ride_state @ ride.transition.T + ride_inputs @ ride.input_gain.T
+    ride_accel = new_ride @ ride.accel_state.T + ride_inputs @ ride.accel_input.T
+
+    new_state = np.concatenate([np.stack([new_speed, new_vy, new_yaw_rate, accel_x, accel_y], axis=1), new_ride],
+                               axis=1)
+    new_loads = _wheel_loads_numpy(p, static, accel_x + GRAVITY * sin_grade, accel_y, aero[:, 1], new_ride[:, 3:7],
+                                   inputs.road_z)
+    out_front, out_rear, _ = _slip_angles_numpy(p, new_speed, new_vy, new_yaw_rate, steer, inputs.ground_vy)
+    n = state.shape[0]
+    outputs = ChassisOutputs(
+        speed=new_speed,
+        lateral_velocity=new_vy,
+        yaw_rate=new_yaw_rate,
+        accel_cog=np.stack([accel_x, accel_y, ride_accel[:, 0]], axis=1),
+        angular_velocity=np.stack([new_ride[:, 8], new_ride[:, 9], new_yaw_rate], axis=1),
+        angular_acceleration=np.stack([ride_accel[:, 1], ride_accel[:, 2], delta_r / dt], axis=1),
+        roll=new_ride[:, 1],
+        pitch=new_ride[:, 2],
+        seat_heave=np.zeros((n, 0)),
+        seat_heave_accel=np.zeros((n, 0)),
+        wheel_loads=new_loads,
+        slip_angles=np.stack([out_front, out_rear], axis=1),
+    )
+    return new_state, outputs
+
+
+# ---------------------------------------------------------------------------------------------
+# numba kernel: the same equations, scalar code, loops over time and vehicles
+# ---------------------------------------------------------------------------------------------
+
+
+@njit(cache=True)
+def _wheel_loads_scalar(p, static, specific_ax, accel_y, aero_y, ride, road_z, out):
+    wheelbase = p[P_LF] + p[P_LR]
+    link_force = p[P_SPRUNG] * accel_y - aero_y
+    lateral_front = (link_force * p[P_LR] / wheelbase * p[P_HRC_F] + p[P_UNSPRUNG_F] * accel_y * p[P_RW]) / p[P_TF]
+    lateral_rear = (link_force * p[P_LF] / wheelbase * p[P_HRC_R] + p[P_UNSPRUNG_R] * accel_y * p[P_RW]) / p[P_TR]
+    longitudinal = 0.5 * (p[P_UNSPRUNG_F] + p[P_UNSPRUNG_R]) * specific_ax * p[P_RW] / wheelbase
+    out[0] = static[0] + (-lateral_front - longitudinal) + p[P_KT] * (road_z[0] - ride[3])
+    out[1] = static[1] + (lateral_front - longitudinal) + p[P_KT] * (road_z[1] - ride[4])
+    out[2] = static[2] + (-lateral_rear + longitudinal) + p[P_KT] * (road_z[2] - ride[5])
+    out[3] = static[3] + (lateral_rear + longitudinal) + p[P_KT] * (road_z[3] - ride[6])
+
+
+@njit(cache=True)
+def _slip_angles_scalar(p, speed, lateral_velocity, yaw_rate, steer, ground_vy):
+    relative_vy = lateral_velocity - ground_vy
+    front_lateral = relative_vy + p[P_LF] * yaw_rate
+    cos_steer, sin_steer = np.cos(steer), np.sin(steer)
+    wheel_forward = max(speed * cos_steer + front_lateral * sin_steer, p[P_LOW_SPEED])
+    wheel_lateral = front_lateral * cos_steer - speed * sin_steer
+    front = -np.arctan(wheel_lateral / wheel_forward)
+    rear = -np.arctan((relative_vy - p[P_LR] * yaw_rate) / max(speed, p[P_LOW_SPEED]))
+    return front, rear, wheel_forward
+
+
+@njit(cache=True)
+def _car_kernel(state, steer_all, axle_force_all, road_z_all, road_zdot_all, ground_vy_all, aero_all, grade_all,
+                dt, p, static, transition, input_gain, accel_state, accel_input,
+                out_speed, out_vy, out_yaw_rate, out_accel, out_angular_velocity, out_angular_accel, out_roll,
+                out_pitch, out_loads, out_slip):
+    n_vehicles, n_steps = steer_all.shape
+    n_ride = transition.shape[0]
+    n_inputs = input_gain.shape[1]
+    mass, mu = p[P_MASS], p[P_MU]
+    loads = np.empty(4)
+    wheel_fx = np.empty(4)
+    wheel_fy = np.empty(4)
+    ride_inputs = np.empty(n_inputs)
+    new_ride = np.empty(n_ride)
+    for i in range(n_vehicles):
+        for k in range(n_steps):
+            steer = steer_all[i, k]
+            grade = grade_all[i, k]
+            sin_grade = grade / np.sqrt(1.0 + grade * grade)
+            aero = aero_all[i, k]
+            road_z = road_z_all[i, k]
+            speed, vy, yaw_rate, ax_last, ay_last = state[i, 0], state[i, 1], state[i, 2], state[i, 3], state[i, 4]
+            ride = state[i, _RIDE:]
+
+            _wheel_loads_scalar(p, static, ax_last + GRAVITY * sin_grade, ay_last, aero[1], ride, road_z, loads)
+            front_slip, rear_slip, front_forward = _slip_angles_scalar(p, speed, vy, yaw_rate, steer,
+                                                                       ground_vy_all[i, k])
+            cos_steer, sin_steer = np.cos(steer), np.sin(steer)
+            carried_sum = 0.0
+            for w in range(4):
+                carried = max(loads[w], 0.0)
+                carried_sum += carried
+                limit = 0.99 * mu * carried
+                wheel_fx[w] = min(max(0.5 * axle_force_all[i, k, w // 2], -limit), limit)
+            resistance = p[P_DRAG] * speed**2 + p[P_CRR] * carried_sum * np.tanh(speed / 0.1)
+            other_x = aero[0] - resistance - mass * GRAVITY * sin_grade
+            tyre_x = (wheel_fx[0] + wheel_fx[1]) * cos_steer + wheel_fx[2] + wheel_fx[3]
+            holding = -mass * (speed / dt + vy * yaw_rate) - other_x
+            if speed + dt * ((tyre_x + other_x) / mass + vy * yaw_rate) < 0.0 and tyre_x < 0.0:
+                scale = min(max(holding / tyre_x, 0.0), 1.0)
+                for w in range(4):
+                    wheel_fx[w] = wheel_fx[w] * scale
+            for w in range(4):
+                carried = max(loads[w], 0.0)
+                usage = abs(wheel_fx[w]) / max(mu * carried, 1e-9)
+                slip = front_slip if w < 2 else rear_slip
+                per_load = p[P_CA_FRONT] if w < 2 else p[P_CA_REAR]
+                wheel_fy[w] = brush_lateral_force_scalar(slip, loads[w], per_load * max(carried, 1.0),
+                                                         mu * np.sqrt(1.0 - usage * usage))
+            fx_front, fx_rear = wheel_fx[0] + wheel_fx[1], wheel_fx[2] + wheel_fx[3]
+            fy_front, fy_rear = wheel_fy[0] + wheel_fy[1], wheel_fy[2] + wheel_fy[3]
+            force_x = fx_front * cos_steer - fy_front * sin_steer + fx_rear + other_x
+            front_lateral_force = fx_front * sin_steer + fy_front * cos_steer
+            force_y = front_lateral_force + fy_rear + aero[1]
+            moment_z = p[P_LF] * front_lateral_force - p[P_LR] * fy_rear + aero[5]
+
+            new_speed = max(speed + dt * (force_x / mass + vy * yaw_rate), 0.0)
+            stiffness_front = p[P_CA_FRONT] * (max(loads[0], 0.0) + max(loads[1], 0.0)) * cos_steer / front_forward
+            stiffness_rear = p[P_CA_REAR] * (max(loads[2], 0.0) + max(loads[3], 0.0)) / max(speed, p[P_LOW_SPEED])
+            j11 = -(stiffness_front + stiffness_rear) / mass
+            j12 = (-p[P_LF] * stiffness_front + p[P_LR] * stiffness_rear) / mass - speed
+            j21 = (-p[P_LF] * stiffness_front + p[P_LR] * stiffness_rear) / p[P_IZ]
+            j22 = -(p[P_LF] ** 2 * stiffness_front + p[P_LR] ** 2 * stiffness_rear) / p[P_IZ]
+            rhs_y = dt * (force_y / mass - speed * yaw_rate)
+            rhs_r = dt * (moment_z / p[P_IZ])
+            a11, a12, a21, a22 = 1.0 - dt * j11, -dt * j12, -dt * j21, 1.0 - dt * j22
+            determinant = a11 * a22 - a12 * a21
+            delta_vy = (a22 * rhs_y - a12 * rhs_r) / determinant
+            delta_r = (a11 * rhs_r - a21 * rhs_y) / determinant
+            new_vy, new_yaw_rate = vy + delta_vy, yaw_rate + delta_r
+            accel_x = (new_speed - speed) / dt - vy * yaw_rate
+            accel_y = delta_vy / dt + new_speed * new_yaw_rate
+
+            for w in range(4):
+                ride_inputs[w] = road_z[w]
+                ride_inputs[4 + w] = road_zdot_all[i, k, w]
+            ride_inputs[8] = aero[2]
+            ride_inputs[9] = (p[P_HS] - p[P_HRC]) * (p[P_SPRUNG] * accel_y - aero[1]) + aero[3]
+            ride_inputs[10] = p[P_HS] * (aero[0] - p[P_SPRUNG] * (accel_x + GRAVITY * sin_grade)) + aero[4]
+            for r in range(n_ride):
+                total = 0.0
+                for c in range(n_ride):
+                    total += transition[r, c] * ride[c]
+                for c in range(n_inputs):
+                    total += input_gain[r, c] * ride_inputs[c]
+                new_ride[r] = total
+            heave_accel = 0.0
+            roll_accel = 0.0
+            pitch_accel = 0.0
+            for c in range(n_ride):
+                heave_accel += accel_state[0, c] * new_ride[c]
+                roll_accel += accel_state[1, c] * new_ride[c]
+                pitch_accel += accel_state[2, c] * new_ride[c]
+            for c in range(n_inputs):
+                heave_accel += accel_input[0, c] * ride_inputs[c]
+                roll_accel += accel_input[1, c] * ride_inputs[c]
+                pitch_accel += accel_input[2, c] * ride_inputs[c]
+
+            state[i, 0], state[i, 1], state[i, 2], state[i, 3], state[i, 4] = (new_speed, new_vy, new_yaw_rate,
+                                                                             accel_x, accel_y)
+            for r in range(n_ride):
+                state[i, _RIDE + r] = new_ride[r]
+            _wheel_loads_scalar(p, static, accel_x + GRAVITY * sin_grade, accel_y, aero[1], new_ride, road_z,
+                                out_loads[i, k])
+            out_front, out_rear, _ = _slip_angles_scalar(p, new_speed, new_vy, new_yaw_rate, steer, ground_vy_all[i, k])
+            out_speed[i, k] = new_speed
+            out_vy[i, k] = new_vy
+            out_yaw_rate[i, k] = new_yaw_rate
+            out_accel[i, k, 0], out_accel[i, k, 1], out_accel[i, k, 2] = accel_x, accel_y, heave_accel
+            out_angular_velocity[i, k, 0] = new_ride[8]
+            out_angular_velocity[i, k, 1] = new_ride[9]
+            out_angular_velocity[i, k, 2] = new_yaw_rate
+            out_angular_accel[i, k, 0], out_angular_accel[i, k, 1] = roll_accel, pitch_accel
+            out_angular_accel[i, k, 2] = delta_r / dt
+            out_roll[i, k] = new_ride[1]
+            out_pitch[i, k] = new_ride[2]
+            out_slip[i, k, 0], out_slip[i, k, 1] = out_front, out_rear
