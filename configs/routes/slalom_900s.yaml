@@ -1,0 +1,145 @@
+# Route file: see envs/world/route.py for units (length/radius m, curvature 1/m, speed_limit_kmh km/h,
+# grade_percent %, left turns positive) and carry-over of speed/grade/surface.
+name: slalom_900s
+source: Slalom at 25 km/h for 900 s with turn-around circles at the ends (display-height study, spec/excitation.md) [R]; slalom radius
+  40 m, 80 m period, 20 m turn-around radius are estimates [E]
+description: Out-and-back slalom (8 periods of 80 m each way, min radius 40 m) with R = 20 m turn-arounds at 20 km/h; 4 laps
+continuity: curvature
+laps: 4
+segments:
+- {type: straight, length: 63.418, speed_limit_kmh: 25, surface: B}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 15.0, curvature_start: 0.0, curvature_end: 0.05, speed_limit_kmh: 20}
+- {type: arc, length: 47.831853072, radius: 20.0}
+- {type: clothoid, length: 15.0, curvature_start: 0.05, curvature_end: 0.0}
+- {type: straight, length: 63.418, speed_limit_kmh: 25}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: -0.025}
+- {type: clothoid, length: 10.0, curvature_start: -0.025, curvature_end: 0.0}
+- {type: clothoid, length: 10.0, curvature_start: 0.0, curvature_end: 0.025}
+- {type: clothoid, length: 10.0, curvature_start: 0.025, curvature_end: 0.0}
+- {type: clothoid, length: 15.0, curvature_start: 0.0, curvature_end: 0.05, speed_limit_kmh: 20}
+- {type: arc, length: 47.831853072, radius: 20.0}
+- {type: clothoid, length: 15.0, curvature_start: 0.05, curvature_end: 0.0}
