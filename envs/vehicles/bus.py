@@ -1,0 +1,567 @@
+"""The 13-DOF intercity bus (spec/bus13dof.md) plus longitudinal speed, behind the vehicle contract.
+
+State columns (``Bus.state_names``): the 11 ride coordinates q = [z_s, φ_s, θ_s, z_uf, φ_uf, z_ur,
+φ_ur, z_d, z_p1, z_p2, z_p3] (m, rad; measured from static equilibrium), their rates q̇, then v_x
+[m/s], v_y [m/s] (absolute lateral velocity of the vehicle frame) and ω_z [rad/s].
+
+Model (element lists assembled by :mod:`.multibody`, nothing hand-typed):
+
+* Ride: body heave/roll/pitch, two axles (heave, roll), four seat-occupant masses. Per side: front
+  one air spring k_f and two dampers c_f at ±e_uf, rear two springs k_r and two dampers c_r at ±e_ur;
+  tyres k_t at ±tw/2 to the road input; anti-roll bars between body and axle roll. Gravity about
+  the roll axis Δh below the CoG adds the destabilising stiffness −m_s g Δh on φ_s (spec).
+* Generalised forces held over a substep (ZOH): roll Δh (m_s a_y − F_y,wind) + M_x,wind − F_z,wind Δh φ_s;
+  pitch −Δh_p (m_s (a_x + g sin γ) − F_x,aero) + M_y,wind (positive pitch lowers the front, so
+  acceleration gives θ < 0, nose up); heave F_z,wind; axle roll h_RC F_y,axle (tyre forces at
+  the ground, roll centre at axle height).
+* Handling: brush tyres per wheel with α_f = δ − (v_y − v_ground + l_f ω_z)/v_x, α_r = −(v_y − v_ground
+  − l_r ω_z)/v_x (v_x floored at ``min_slip_speed``), loads = static + tyre deflection force.
+  Lateral and yaw: M (v̇_y + v_x ω_z) = F_yf cos δ + F_xf sin δ + F_yr + F_y,wind (report eq. 39 with
+  the TOTAL mass M instead of m_s: spec contradiction 4, the whole vehicle translates laterally);
+  J_z ω̇_z = l_f (F_yf cos δ + F_xf sin δ) − l_r F_yr + M_z,wind (eq. 40).
+  Longitudinal: M (v̇_x − v_y ω_z) = F_xf cos δ − F_yf sin δ + F_xr + F_x,wind − ½ρC_dA v_x|v_x| − c_rr M g
+  − M g sin γ; v_x is kept ≥ 0 (braking stops the bus, it does not reverse it).
+* Integration at dt: the ride part exactly (matrix exponential; road inputs as the ramp
+  ξ + t ξ̇ over the step, forces held), handling and speed by explicit Euler with the same held
+  forces. Outputs are evaluated at the end of the step.
+
+Two paths compute the same numbers: :meth:`Bus.substeps` (numba, fused loop over vehicles and
+steps) and :meth:`Bus.reference_substeps` (plain numpy, vectorised over vehicles).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numba import njit
+from pydantic import NonNegativeFloat, PositiveFloat, PositiveInt
+
+from ..config import FrozenModel, load_yaml, resolve_config, tagged
+from .discretise import discretise_ramp
+from .multibody import Body, Element, LinearSystem, assemble
+from .protocol import ChassisInputs, ChassisOutputs
+from .tyres import _brush_lateral_force_unchecked, brush_lateral_force_scalar
+
+WHEEL_NAMES = ("front_left", "front_right", "rear_left", "rear_right")
+
+
+class SprungParameters(FrozenModel):
+    """Sprung body (spec table): mass [kg], inertias [kg m²], heights [m]."""
+
+    mass: tagged(PositiveFloat)
+    roll_inertia: tagged(PositiveFloat)
+    pitch_inertia: tagged(PositiveFloat)
+    yaw_inertia: tagged(PositiveFloat)
+    cog_height: tagged(PositiveFloat)
+    roll_axis_depth: tagged(NonNegativeFloat)
+    pitch_axis_depth: tagged(NonNegativeFloat)
+
+
+class AxleParameters(FrozenModel):
+    """One axle: unsprung mass, geometry, suspension per side, tyre per side."""
+
+    mass: tagged(PositiveFloat)
+    roll_inertia: tagged(PositiveFloat)
+    distance_from_cog: tagged(PositiveFloat)
+    track_width: tagged(PositiveFloat)
+    roll_centre_height: tagged(NonNegativeFloat)
+    spring_offset: tagged(PositiveFloat)
+    spring_stiffness: tagged(PositiveFloat)
+    springs_per_side: tagged(PositiveInt)
+    damper_damping: tagged(NonNegativeFloat)
+    dampers_per_side: tagged(PositiveInt)
+    tyre_stiffness: tagged(PositiveFloat)
+    anti_roll_bar_stiffness: tagged(NonNegativeFloat)
+    cornering_stiffness: tagged(PositiveFloat)
+
+
+class SeatParameters(FrozenModel):
+    """Seat-occupant mass on a spring-damper seat; k and c follow from f_n and ζ."""
+
+    name: str
+    mass: tagged(PositiveFloat)
+    x: tagged(float)
+    y: tagged(float)
+    z: tagged(float)
+    natural_frequency: tagged(PositiveFloat)
+    damping_ratio: tagged(NonNegativeFloat)
+
+    @property
+    def stiffness(self) -> float:
+        """k = m (2π f_n)² [N/m]."""
+        return self.mass * (2 * np.pi * self.natural_frequency) ** 2
+
+    @property
+    def damping(self) -> float:
+        """c = 2 ζ √(k m) [N s/m]."""
+        return 2 * self.damping_ratio * np.sqrt(self.stiffness * self.mass)
+
+
+class LongitudinalParameters(FrozenModel):
+    """Resistances and actuator limits (limits are read by the powertrain/brake models)."""
+
+    drag_coefficient: tagged(NonNegativeFloat)
+    frontal_area: tagged(PositiveFloat)
+    air_density: tagged(PositiveFloat)
+    rolling_resistance: tagged(NonNegativeFloat)
+    max_drive_power: tagged(PositiveFloat)
+    max_brake_deceleration: tagged(PositiveFloat)
+
+
+class BusParameters(FrozenModel):
+    """All parameters of the bus, as in ``configs/vehicles/bus_intercity.yaml``."""
+
+    name: str
+    sprung: SprungParameters
+    front_axle: AxleParameters
+    rear_axle: AxleParameters
+    seats: tuple[SeatParameters, ...]
+    longitudinal: LongitudinalParameters
+    tyre_friction: tagged(PositiveFloat)
+    min_slip_speed: tagged(PositiveFloat)
+    gravity: tagged(PositiveFloat)
+
+    @property
+    def total_mass(self) -> float:
+        """Sprung + unsprung + seat-occupant masses [kg]."""
+        return self.sprung.mass + self.front_axle.mass + self.rear_axle.mass + sum(s.mass for s in self.seats)
+
+
+def load_bus_parameters(name_or_path: str | os.PathLike = "bus_intercity") -> BusParameters:
+    """Bus parameters from a shipped vehicle config name or a YAML path (errors name file and field)."""
+    return load_yaml(resolve_config(name_or_path, "vehicles"), BusParameters)
+
+
+def ride_model(params: BusParameters) -> tuple[LinearSystem, dict[str, dict[str, float]]]:
+    """Assemble the 11-coordinate ride model from its element list.
+
+    Returns
+    -------
+    system : LinearSystem
+        Elements only (the gravity roll stiffness is added by :class:`Bus`).
+    points : dict
+        Jacobian rows of the tyre contact points (``"contact.<wheel>"``) and seat bases
+        (``"seat.<name>"``), for loads and outputs.
+    """
+    sprung = Body("sprung", params.sprung.mass, params.sprung.roll_inertia, params.sprung.pitch_inertia,
+                  ("heave", "roll", "pitch"))
+    axles = {
+        position: (Body(f"{position}_axle", p.mass, p.roll_inertia, coordinates=("heave", "roll")), p, x)
+        for position, p, x in (("front", params.front_axle, params.front_axle.distance_from_cog),
+                               ("rear", params.rear_axle, -params.rear_axle.distance_from_cog))
+    }
+    seats = [Body(f"seat_{seat.name}", seat.mass) for seat in params.seats]
+    elements: list[Element] = []
+    points: dict[str, dict[str, float]] = {}
+    for position, (axle, p, x) in axles.items():
+        for side, sign in (("left", 1.0), ("right", -1.0)):
+            body_point = sprung.point(x=x, y=sign * p.spring_offset)  # E, F, G, H
+            axle_point = axle.point(y=sign * p.spring_offset)  # E', F', G', H'
+            elements.append(Element(f"suspension.{position}_{side}", body_point,
+                                    p.springs_per_side * p.spring_stiffness, p.dampers_per_side * p.damper_damping,
+                                    lower=axle_point))
+            contact = axle.point(y=sign * p.track_width / 2)
+            points[f"contact.{position}_{side}"] = contact
+            elements.append(Element(f"tyre.{position}_{side}", contact, p.tyre_stiffness,
+                                    base_input=f"road.{position}_{side}"))
+        elements.append(Element(f"anti_roll_bar.{position}", sprung.angle("roll"), p.anti_roll_bar_stiffness,
+                                lower=axle.angle("roll")))
+    for body, seat in zip(seats, params.seats, strict=True):
+        base = sprung.point(x=seat.x, y=seat.y)  # seat base points A, B, C, D
+        points[f"seat.{seat.name}"] = base
+        elements.append(Element(f"seat.{seat.name}", body.point(), seat.stiffness, seat.damping, lower=base))
+    bodies = [sprung, axles["front"][0], axles["rear"][0], *seats]
+    system = assemble(bodies, elements, inputs=[f"road.{wheel}" for wheel in WHEEL_NAMES])
+    return system, points
+
+
+# Indices into the packed scalar parameter vector of the kernels.
+(_LF, _LR, _MASS, _SPRUNG, _YAW_INERTIA, _ROLL_DEPTH, _PITCH_DEPTH, _HRC_F, _HRC_R, _DRAG, _ROLLING, _GRAVITY,
+ _FRICTION, _MIN_SLIP_SPEED, _N_SCALARS) = range(15)
+_N_Q = 11
+_INPUT_ORDER = ("steer", "axle_force_x", "road_z", "road_zdot", "ground_vy", "aero", "grade")
+_ROLL, _PITCH, _FRONT_ROLL, _REAR_ROLL = 1, 2, 4, 6
+
+
+@dataclass(frozen=True)
+class _StepMatrices:
+    """Matrices of the ride part for one dt (exact discretisation) and for the output accelerations."""
+
+    transition: np.ndarray  # Φ (22, 22)
+    road_gain: np.ndarray  # Γ₀ on ξ (22, 4)
+    road_rate_gain: np.ndarray  # Γ₀ on ξ̇ + Γ₁ on ξ (ramp ξ + t ξ̇) (22, 4)
+    force_gain: np.ndarray  # Γ₀ on Q (22, 11)
+
+
+class Bus:
+    """The 13-DOF intercity bus with longitudinal speed; implements ``VehicleModel``.
+
+    Parameters
+    ----------
+    params : BusParameters
+        Usually ``load_bus_parameters("bus_intercity")``.
+    """
+
+    n_wheels = 4
+    n_axles = 2
+
+    def __init__(self, params: BusParameters):
+        self.params = params
+        system, points = ride_model(params)
+        self.ride_system = system
+        self.axle_x = np.array([params.front_axle.distance_from_cog, -params.rear_axle.distance_from_cog])
+        self.track_width = np.array([params.front_axle.track_width, params.rear_axle.track_width])
+        self.seat_positions = np.array([[s.x, s.y, s.z] for s in params.seats])
+        self.seat_names = tuple(s.name for s in params.seats)
+        self.mass = params.total_mass
+        self.state_names = (*system.coordinates, *(f"{c}.rate" for c in system.coordinates), "v_x", "v_y", "yaw_rate")
+        gravity_roll = np.zeros((_N_Q, _N_Q))
+        gravity_roll[_ROLL, _ROLL] = -params.sprung.mass * params.gravity * params.sprung.roll_axis_depth
+        self.stiffness = system.stiffness + gravity_roll  # elements + destabilising gravity about the roll axis
+        a, b = self._state_space()
+        self._a, self._b = a, b
+        n_inputs = 4
+        self._acceleration_state = np.ascontiguousarray(a[_N_Q:])  # q̈ = rows n: of A x + B w
+        self._acceleration_input = np.ascontiguousarray(b[_N_Q:])
+        contact_rows = np.array([system.row(points[f"contact.{w}"]) for w in WHEEL_NAMES])
+        tyre_stiffness = np.repeat([params.front_axle.tyre_stiffness, params.rear_axle.tyre_stiffness], 2)
+        self._load_rows = np.ascontiguousarray(tyre_stiffness[:, None] * contact_rows)
+        self._tyre_stiffness = tyre_stiffness
+        # static wheel loads: the elastic model under gravity (statically indeterminate, solved by stiffness)
+        static_q = system.static_displacement(system.gravity_force(params.gravity))
+        self.static_wheel_loads = -tyre_stiffness * (contact_rows @ static_q)
+        self._seat_base_rows = np.array([system.row(points[f"seat.{s.name}"]) for s in params.seats])
+        self._seat_index = np.array([system.coordinates.index(f"seat_{s.name}.heave") for s in params.seats])
+        self._cornering = np.repeat([params.front_axle.cornering_stiffness, params.rear_axle.cornering_stiffness], 2)
+        scalars = np.zeros(_N_SCALARS)
+        scalars[_LF] = params.front_axle.distance_from_cog
+        scalars[_LR] = params.rear_axle.distance_from_cog
+        scalars[_MASS] = self.mass
+        scalars[_SPRUNG] = params.sprung.mass
+        scalars[_YAW_INERTIA] = params.sprung.yaw_inertia
+        scalars[_ROLL_DEPTH] = params.sprung.roll_axis_depth
+        scalars[_PITCH_DEPTH] = params.sprung.pitch_axis_depth
+        scalars[_HRC_F] = params.front_axle.roll_centre_height
+        scalars[_HRC_R] = params.rear_axle.roll_centre_height
+        lon = params.longitudinal
+        scalars[_DRAG] = 0.5 * lon.air_density * lon.drag_coefficient * lon.frontal_area  # ½ ρ C_d A
+        scalars[_ROLLING] = lon.rolling_resistance
+        scalars[_GRAVITY] = params.gravity
+        scalars[_FRICTION] = params.tyre_friction
+        scalars[_MIN_SLIP_SPEED] = params.min_slip_speed
+        self._scalars = scalars
+        self._n_inputs = n_inputs
+        self._step_cache: dict[float, _StepMatrices] = {}
+
+    @classmethod
+    def from_config(cls, name_or_path: str | os.PathLike = "bus_intercity") -> Bus:
+        """A bus from a shipped vehicle config name or a YAML path."""
+        return cls(load_bus_parameters(name_or_path))
+
+    @property
+    def n_states(self) -> int:
+        """Number of state columns (25)."""
+        return len(self.state_names)
+
+    @property
+    def n_seats(self) -> int:
+        """Number of sprung seats (4)."""
+        return len(self.seat_names)
+
+    def _state_space(self) -> tuple[np.ndarray, np.ndarray]:
+        """A, B of the ride part, x = [q, q̇], w = [ξ, ξ̇, Q], with the gravity roll stiffness included."""
+        system = self.ride_system
+        inverse_mass = np.diag(1.0 / np.diag(system.mass))
+        a, b = system.state_space()
+        a[_N_Q:, :_N_Q] = -inverse_mass @ self.stiffness
+        return a, b
+
+    @cached_property
+    def ride_state_space(self) -> tuple[np.ndarray, np.ndarray]:
+        """(A, B) of the continuous ride part: ẋ = A x + B [ξ, ξ̇, Q] with x = [q, q̇]."""
+        return self._a.copy(), self._b.copy()
+
+    def step_matrices(self, dt: float) -> _StepMatrices:
+        """Exact discretisation of the ride part at ``dt`` [s] (cached per dt)."""
+        key = float(dt)
+        if key not in self._step_cache:
+            ramp = discretise_ramp(self._a, self._b, key)
+            m = self._n_inputs
+            self._step_cache[key] = _StepMatrices(
+                transition=np.ascontiguousarray(ramp.transition),
+                road_gain=np.ascontiguousarray(ramp.hold_gain[:, :m]),
+                road_rate_gain=np.ascontiguousarray(ramp.hold_gain[:, m : 2 * m] + ramp.ramp_gain[:, :m]),
+                force_gain=np.ascontiguousarray(ramp.hold_gain[:, 2 * m :]),
+            )
+        return self._step_cache[key]
+
+    def initial_state(self, n: int, speed: float | np.ndarray) -> np.ndarray:
+        """State (n, 25) at static equilibrium, running straight at ``speed`` [m/s] (≥ 0)."""
+        speed = np.broadcast_to(np.asarray(speed, dtype=np.float64), (n,))
+        if np.any(speed < 0) or not np.all(np.isfinite(speed)):
+            raise ValueError(f"initial_state: speed must be finite and >= 0 m/s, got {speed}")
+        state = np.zeros((n, self.n_states))
+        state[:, 2 * _N_Q] = speed
+        return state
+
+    def _check(self, state: np.ndarray, inputs: ChassisInputs, dt: float, sequence: bool) -> tuple[int, ...]:
+        lead = inputs.check(self.n_axles, self.n_wheels, sequence=sequence)
+        if state.shape != (lead[0], self.n_states):
+            raise ValueError(f"state: shape {state.shape}, expected ({lead[0]}, {self.n_states}) to match the inputs")
+        if not dt > 0:
+            raise ValueError(f"dt must be > 0 s, got {dt}")
+        return lead
+
+    def substep(self, state: np.ndarray, inputs: ChassisInputs, dt: float) -> tuple[np.ndarray, ChassisOutputs]:
+        """One physics step of ``dt`` [s] for all N buses (compiled path)."""
+        self._check(state, inputs, dt, sequence=False)
+        sequence = ChassisInputs(**{name: value[:, None] for name, value in vars(inputs).items()})
+        new_state, outputs = self._run_compiled(state, sequence, dt, 1)
+        return new_state, ChassisOutputs(**{name: value[:, 0] for name, value in vars(outputs).items()})
+
+    def substeps(self, state: np.ndarray, inputs: ChassisInputs, dt: float,
+                 n: int) -> tuple[np.ndarray, ChassisOutputs]:
+        """``n`` physics steps in one compiled call; inputs and outputs have shape (N, n, ...)."""
+        lead = self._check(state, inputs, dt, sequence=True)
+        if lead[1] != n:
+            raise ValueError(f"substeps: inputs carry {lead[1]} steps, n = {n}")
+        return self._run_compiled(state, inputs, dt, n)
+
+    def _run_compiled(self, state, inputs: ChassisInputs, dt: float, n: int):
+        m = self.step_matrices(dt)
+        n_vehicles = state.shape[0]
+        new_state = np.array(state, dtype=np.float64, order="C")
+        out = _allocate_outputs(n_vehicles, n, self.n_seats)
+        _bus_kernel(
+            new_state, float(dt),
+            *(np.ascontiguousarray(getattr(inputs, name), dtype=np.float64) for name in _INPUT_ORDER),
+            m.transition, m.road_gain, m.road_rate_gain, m.force_gain,
+            self._acceleration_state, self._acceleration_input, self._load_rows, self.static_wheel_loads,
+            self._tyre_stiffness, self._cornering, self._seat_base_rows, self._seat_index, self._scalars,
+            *(out[name] for name in ChassisOutputs.field_names()),
+        )
+        return new_state, ChassisOutputs(**out)
+
+    # ----- reference path (plain numpy, vectorised over vehicles) -----
+
+    def _evaluate(self, x, speed, lateral, yaw_rate, steer, force_x, road_z, road_zdot, ground_vy, aero, grade):
+        """Held forces and accelerations at one instant, batched over N (numpy reference)."""
+        s = self._scalars
+        q = x[:, :_N_Q]
+        # static + tyre deflection force k_t (ξ − z_contact)
+        loads = self.static_wheel_loads - q @ self._load_rows.T + self._tyre_stiffness * road_z
+        slip_speed = np.maximum(speed, s[_MIN_SLIP_SPEED])
+        relative_vy = lateral - ground_vy
+        slip_front = steer - (relative_vy + s[_LF] * yaw_rate) / slip_speed
+        slip_rear = -(relative_vy - s[_LR] * yaw_rate) / slip_speed
+        slips = np.stack([slip_front, slip_front, slip_rear, slip_rear], axis=1)
+        tyre_y = _brush_lateral_force_unchecked(slips, loads, self._cornering, s[_FRICTION])
+        fy_front, fy_rear = tyre_y[:, 0] + tyre_y[:, 1], tyre_y[:, 2] + tyre_y[:, 3]
+        cos_d, sin_d = np.cos(steer), np.sin(steer)
+        fx_front, fx_rear = force_x[:, 0], force_x[:, 1]
+        drag = s[_DRAG] * speed * np.abs(speed)
+        rolling = np.where(speed > 0.0, s[_ROLLING] * s[_MASS] * s[_GRAVITY], 0.0)
+        sin_grade = grade / np.sqrt(1.0 + grade * grade)
+        aero_x = aero[:, 0] - drag
+        # specific force along x (everything but gravity), then kinematic acceleration
+        specific_x = (fx_front * cos_d - fy_front * sin_d + fx_rear + aero_x - rolling) / s[_MASS]
+        accel_x = specific_x - s[_GRAVITY] * sin_grade
+        front_lateral = fy_front * cos_d + fx_front * sin_d
+        accel_y = (front_lateral + fy_rear + aero[:, 1]) / s[_MASS]  # eq. 39 with total mass
+        yaw_accel = (s[_LF] * front_lateral - s[_LR] * fy_rear + aero[:, 5]) / s[_YAW_INERTIA]  # eq. 40
+        forces = np.zeros((x.shape[0], _N_Q))
+        forces[:, 0] = aero[:, 2]
+        forces[:, _ROLL] = (s[_ROLL_DEPTH] * (s[_SPRUNG] * accel_y - aero[:, 1]) + aero[:, 3]
+                            - aero[:, 2] * s[_ROLL_DEPTH] * q[:, _ROLL])
+        forces[:, _PITCH] = -s[_PITCH_DEPTH] * (s[_SPRUNG] * specific_x - aero_x) + aero[:, 4]
+        forces[:, _FRONT_ROLL] = s[_HRC_F] * fy_front
+        forces[:, _REAR_ROLL] = s[_HRC_R] * fy_rear
+        speed_rate = accel_x + lateral * yaw_rate
+        lateral_rate = accel_y - speed * yaw_rate
+        return loads, slips[:, ::2], forces, accel_x, accel_y, speed_rate, lateral_rate, yaw_accel
+
+    def reference_substeps(self, state: np.ndarray, inputs: ChassisInputs, dt: float,
+                           n: int) -> tuple[np.ndarray, ChassisOutputs]:
+        """Same as :meth:`substeps` in plain numpy (loop over the n steps, vectorised over N)."""
+        lead = self._check(state, inputs, dt, sequence=True)
+        if lead[1] != n:
+            raise ValueError(f"reference_substeps: inputs carry {lead[1]} steps, n = {n}")
+        m = self.step_matrices(dt)
+        s = self._scalars
+        state = np.array(state, dtype=np.float64)
+        records = {name: [] for name in ChassisOutputs.field_names()}
+        for k in range(n):
+            step = [inputs.steer[:, k], inputs.axle_force_x[:, k], inputs.road_z[:, k], inputs.road_zdot[:, k],
+                    inputs.ground_vy[:, k], inputs.aero[:, k], inputs.grade[:, k]]
+            x = state[:, : 2 * _N_Q]
+            speed, lateral, yaw_rate = state[:, 22], state[:, 23], state[:, 24]
+            _, _, forces, _, _, speed_rate, lateral_rate, yaw_accel = self._evaluate(x, speed, lateral, yaw_rate, *step)
+            road_z, road_zdot = step[2], step[3]
+            new_x = (x @ m.transition.T + road_z @ m.road_gain.T + road_zdot @ m.road_rate_gain.T
+                     + forces @ m.force_gain.T)
+            new_speed = np.maximum(speed + dt * speed_rate, 0.0)
+            new_lateral = lateral + dt * lateral_rate
+            new_yaw_rate = yaw_rate + dt * yaw_accel
+            state = np.concatenate([new_x, new_speed[:, None], new_lateral[:, None], new_yaw_rate[:, None]], axis=1)
+            end = list(step)
+            end[2] = road_z + dt * road_zdot  # road at the end of the step (ramp)
+            loads, slips, forces, accel_x, accel_y, _, _, yaw_accel = self._evaluate(
+                new_x, new_speed, new_lateral, new_yaw_rate, *end)
+            q, q_rate = new_x[:, :_N_Q], new_x[:, _N_Q:]
+            q_accel = (new_x @ self._acceleration_state.T
+                       + np.concatenate([end[2], road_zdot, forces], axis=1) @ self._acceleration_input.T)
+            record = {
+                "speed": new_speed, "lateral_velocity": new_lateral, "yaw_rate": new_yaw_rate,
+                "accel_cog": np.stack([accel_x + s[_PITCH_DEPTH] * q_accel[:, _PITCH],
+                                       accel_y - s[_ROLL_DEPTH] * q_accel[:, _ROLL], q_accel[:, 0]], axis=1),
+                "angular_velocity": np.stack([q_rate[:, _ROLL], q_rate[:, _PITCH], new_yaw_rate], axis=1),
+                "angular_acceleration": np.stack([q_accel[:, _ROLL], q_accel[:, _PITCH], yaw_accel], axis=1),
+                "roll": q[:, _ROLL], "pitch": q[:, _PITCH],
+                "seat_heave": q[:, self._seat_index] - q @ self._seat_base_rows.T,
+                "seat_heave_accel": q_accel[:, self._seat_index] - q_accel @ self._seat_base_rows.T,
+                "wheel_loads": loads, "slip_angles": slips,
+            }
+            for name, value in record.items():
+                records[name].append(value)
+        return state, ChassisOutputs(**{name: np.stack(values, axis=1) for name, values in records.items()})
+
+
+def _allocate_outputs(n_vehicles: int, n_steps: int, n_seats: int) -> dict[str, np.ndarray]:
+    trailing = {"accel_cog": (3,), "angular_velocity": (3,), "angular_acceleration": (3,), "seat_heave": (n_seats,),
+                "seat_heave_accel": (n_seats,), "wheel_loads": (4,), "slip_angles": (2,)}
+    return {name: np.zeros((n_vehicles, n_steps, *trailing.get(name, ()))) for name in ChassisOutputs.field_names()}
+
+
+@njit(cache=True, fastmath=False)
+def _evaluate_one(x, speed, lateral, yaw_rate, steer, fx_front, fx_rear, road_z, ground_vy, aero, grade,
+                  load_rows, static_loads, tyre_stiffness, cornering, s, loads, slips, forces, rates):
+    """Compiled twin of ``Bus._evaluate`` for one vehicle; fills loads, slips, forces, rates in place.
+
+    rates = [a_x, a_y, v̇_x, v̇_y, ω̇_z].
+    """
+    for w in range(4):
+        total = static_loads[w] + tyre_stiffness[w] * road_z[w]
+        for j in range(_N_Q):
+            total -= load_rows[w, j] * x[j]
+        loads[w] = total
+    slip_speed = max(speed, s[_MIN_SLIP_SPEED])
+    relative_vy = lateral - ground_vy
+    slips[0] = steer - (relative_vy + s[_LF] * yaw_rate) / slip_speed
+    slips[1] = -(relative_vy - s[_LR] * yaw_rate) / slip_speed
+    fy_front = (brush_lateral_force_scalar(slips[0], loads[0], cornering[0], s[_FRICTION])
+                + brush_lateral_force_scalar(slips[0], loads[1], cornering[1], s[_FRICTION]))
+    fy_rear = (brush_lateral_force_scalar(slips[1], loads[2], cornering[2], s[_FRICTION])
+               + brush_lateral_force_scalar(slips[1], loads[3], cornering[3], s[_FRICTION]))
+    cos_d, sin_d = np.cos(steer), np.sin(steer)
+    drag = s[_DRAG] * speed * abs(speed)
+    rolling = s[_ROLLING] * s[_MASS] * s[_GRAVITY] if speed > 0.0 else 0.0
+    sin_grade = grade / np.sqrt(1.0 + grade * grade)
+    aero_x = aero[0] - drag
+    specific_x = (fx_front * cos_d - fy_front * sin_d + fx_rear + aero_x - rolling) / s[_MASS]
+    accel_x = specific_x - s[_GRAVITY] * sin_grade
+    front_lateral = fy_front * cos_d + fx_front * sin_d
+    accel_y = (front_lateral + fy_rear + aero[1]) / s[_MASS]  # eq. 39 with total mass
+    yaw_accel = (s[_LF] * front_lateral - s[_LR] * fy_rear + aero[5]) / s[_YAW_INERTIA]  # eq. 40
+    for j in range(_N_Q):
+        forces[j] = 0.0
+    forces[0] = aero[2]
+    forces[_ROLL] = (s[_ROLL_DEPTH] * (s[_SPRUNG] * accel_y - aero[1]) + aero[3]
+                     - aero[2] * s[_ROLL_DEPTH] * x[_ROLL])
+    forces[_PITCH] = -s[_PITCH_DEPTH] * (s[_SPRUNG] * specific_x - aero_x) + aero[4]
+    forces[_FRONT_ROLL] = s[_HRC_F] * fy_front
+    forces[_REAR_ROLL] = s[_HRC_R] * fy_rear
+    rates[0] = accel_x
+    rates[1] = accel_y
+    rates[2] = accel_x + lateral * yaw_rate
+    rates[3] = accel_y - speed * yaw_rate
+    rates[4] = yaw_accel
+
+
+@njit(cache=True, fastmath=False)
+def _bus_kernel(state, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade,
+                transition, road_gain, road_rate_gain, force_gain, acceleration_state, acceleration_input,
+                load_rows, static_loads, tyre_stiffness, cornering, seat_base_rows, seat_index, s,
+                out_speed, out_lateral, out_yaw_rate, out_accel_cog, out_angular_velocity, out_angular_acceleration,
+                out_roll, out_pitch, out_seat_heave, out_seat_heave_accel, out_wheel_loads, out_slip_angles):
+    """Fused substeps for all vehicles: same arithmetic as ``Bus.reference_substeps``."""
+    n_vehicles, n_steps = steer.shape
+    n_x = 2 * _N_Q
+    n_seats = seat_index.shape[0]
+    loads = np.empty(4)
+    slips = np.empty(2)
+    forces = np.empty(_N_Q)
+    rates = np.empty(5)
+    x = np.empty(n_x)
+    new_x = np.empty(n_x)
+    road_end = np.empty(4)
+    q_accel = np.empty(_N_Q)
+    for i in range(n_vehicles):
+        for j in range(n_x):
+            x[j] = state[i, j]
+        speed, lateral, yaw_rate = state[i, 22], state[i, 23], state[i, 24]
+        for k in range(n_steps):
+            _evaluate_one(x, speed, lateral, yaw_rate, steer[i, k], axle_force_x[i, k, 0], axle_force_x[i, k, 1],
+                          road_z[i, k], ground_vy[i, k], aero[i, k], grade[i, k],
+                          load_rows, static_loads, tyre_stiffness, cornering, s, loads, slips, forces, rates)
+            for r in range(n_x):  # exact ride step: Φ x + Γ_ξ ξ + Γ_ξ̇ ξ̇ + Γ_Q Q
+                total = 0.0
+                for j in range(n_x):
+                    total += transition[r, j] * x[j]
+                for w in range(4):
+                    total += road_gain[r, w] * road_z[i, k, w] + road_rate_gain[r, w] * road_zdot[i, k, w]
+                for j in range(_N_Q):
+                    total += force_gain[r, j] * forces[j]
+                new_x[r] = total
+            speed = max(speed + dt * rates[2], 0.0)
+            lateral = lateral + dt * rates[3]
+            yaw_rate = yaw_rate + dt * rates[4]
+            for j in range(n_x):
+                x[j] = new_x[j]
+            for w in range(4):
+                road_end[w] = road_z[i, k, w] + dt * road_zdot[i, k, w]
+            _evaluate_one(x, speed, lateral, yaw_rate, steer[i, k], axle_force_x[i, k, 0], axle_force_x[i, k, 1],
+                          road_end, ground_vy[i, k], aero[i, k], grade[i, k],
+                          load_rows, static_loads, tyre_stiffness, cornering, s, loads, slips, forces, rates)
+            for r in range(_N_Q):  # q̈ = A[n:] x + B[n:] [ξ, ξ̇, Q]
+                total = 0.0
+                for j in range(n_x):
+                    total += acceleration_state[r, j] * x[j]
+                for w in range(4):
+                    total += acceleration_input[r, w] * road_end[w] + acceleration_input[r, 4 + w] * road_zdot[i, k, w]
+                for j in range(_N_Q):
+                    total += acceleration_input[r, 8 + j] * forces[j]
+                q_accel[r] = total
+            out_speed[i, k] = speed
+            out_lateral[i, k] = lateral
+            out_yaw_rate[i, k] = yaw_rate
+            out_accel_cog[i, k, 0] = rates[0] + s[_PITCH_DEPTH] * q_accel[_PITCH]
+            out_accel_cog[i, k, 1] = rates[1] - s[_ROLL_DEPTH] * q_accel[_ROLL]
+            out_accel_cog[i, k, 2] = q_accel[0]
+            out_angular_velocity[i, k, 0] = x[_N_Q + _ROLL]
+            out_angular_velocity[i, k, 1] = x[_N_Q + _PITCH]
+            out_angular_velocity[i, k, 2] = yaw_rate
+            out_angular_acceleration[i, k, 0] = q_accel[_ROLL]
+            out_angular_acceleration[i, k, 1] = q_accel[_PITCH]
+            out_angular_acceleration[i, k, 2] = rates[4]
+            out_roll[i, k] = x[_ROLL]
+            out_pitch[i, k] = x[_PITCH]
+            for seat in range(n_seats):
+                base = 0.0
+                base_accel = 0.0
+                for j in range(_N_Q):
+                    base += seat_base_rows[seat, j] * x[j]
+                    base_accel += seat_base_rows[seat, j] * q_accel[j]
+                out_seat_heave[i, k, seat] = x[seat_index[seat]] - base
+                out_seat_heave_accel[i, k, seat] = q_accel[seat_index[seat]] - base_accel
+            for w in range(4):
+                out_wheel_loads[i, k, w] = loads[w]
+            out_slip_angles[i, k, 0] = slips[0]
+            out_slip_angles[i, k, 1] = slips[1]
+        for j in range(n_x):
+            state[i, j] = x[j]
+        state[i, 22] = speed
+        state[i, 23] = lateral
+        state[i, 24] = yaw_rate
