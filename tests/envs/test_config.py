@@ -76,3 +76,4 @@ def test_atomic_write_leaves_no_temporary_files(tmp_path):
     atomic_write_text(target, "hello")
     assert target.read_text() == "hello"
     assert [p.name for p in target.parent.iterdir()] == ["out.txt"]
+    assert target.stat().st_mode & 0o044, "report files must be readable by others, not mkstemp's 0600"
