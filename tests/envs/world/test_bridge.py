@@ -1,0 +1,157 @@
+"""Floating-bridge deck motion: modal spectra, simulated RMS, period and damping, mode shapes, seeding."""
+
+import numpy as np
+import pytest
+import scipy.integrate
+from kinetosis.envs.world.bridge import (
+    BridgeConfig,
+    DeckMotionGenerator,
+    ModeFamily,
+    deck_motion_spectra,
+    load_bridge,
+    modal_spectra,
+    mode_set,
+)
+from kinetosis.envs.world.storms import DeckMotionRms, load_storm
+
+BRIDGE = load_bridge("bjornafjorden")
+STORM = load_storm("1_year")
+LENGTH = 5000.0
+
+
+def single_mode_case():
+    """One mode per family (j = 1), so the motion at mid-span is the modal coordinate itself."""
+    family = {
+        "lateral": ModeFamily(mode_numbers=[1], periods=[40.0], damping_ratios=[0.02]),
+        "vertical": ModeFamily(mode_numbers=[1], periods=[5.0], damping_ratios=[0.02]),
+        "roll": ModeFamily(mode_numbers=[1], periods=[7.0], damping_ratios=[0.03]),
+    }
+    bridge = BridgeConfig(
+        name="test", description="one mode per family", length=LENGTH, plan_radius=5000.0, deck_height=14.5,
+        load_corner_ratio=2.0, **family,
+    )
+    storm = STORM.model_copy(update={"deck_motion": DeckMotionRms(lateral=[0.5], vertical=[0.1], roll_deg=[0.3])})
+    return bridge, storm
+
+
+def test_modal_spectra_integrate_to_the_target_variance():
+    modes = mode_set(BRIDGE, STORM)
+    ratio = np.linspace(0.0, 50.0, 200001)  # f / f_n; 160 points across each half-power band
+    for index in range(modes.number.size):
+        frequency = ratio * modes.angular_frequency[index] / (2 * np.pi)
+        total = scipy.integrate.trapezoid(modal_spectra(modes, frequency)[index], frequency)
+        assert total == pytest.approx(modes.rms[index] ** 2, rel=2e-3)
+
+
+def test_modal_spectrum_peaks_at_the_mode_with_half_power_bandwidth_two_zeta_f():
+    modes = mode_set(BRIDGE, STORM)
+    for index in range(modes.number.size):
+        f_n = modes.angular_frequency[index] / (2 * np.pi)
+        frequency = np.linspace(0.5 * f_n, 1.5 * f_n, 200001)
+        psd = modal_spectra(modes, frequency)[index]
+        assert frequency[np.argmax(psd)] == pytest.approx(f_n, rel=2e-3)
+        above = frequency[psd >= psd.max() / 2]
+        bandwidth = above.max() - above.min()
+        assert bandwidth == pytest.approx(2 * modes.damping_ratio[index] * f_n, rel=0.05)
+
+
+def test_simulated_modes_have_the_configured_rms_period_and_damping():
+    bridge, storm = single_mode_case()
+    n_vehicles, dt, n_samples = 48, 0.25, 6400  # 1600 s each
+    generator = DeckMotionGenerator(bridge, storm, n_vehicles, dt, np.random.default_rng(5))
+    motion = generator.step(np.full((n_vehicles, n_samples, 1), LENGTH / 2))
+    series = motion.displacement[:, :, 0, :]  # φ_1(L/2) = 1: the modal coordinates
+    assert series.std(axis=(0, 1)) == pytest.approx([0.5, 0.1, np.deg2rad(0.3)], rel=0.1)
+    # vertical and roll: period from the autocorrelation's first peak, damping from its envelope
+    for index, period, zeta in ((1, 5.0, 0.02), (2, 7.0, 0.03)):
+        x = series[:, :, index]
+        spectrum = np.fft.rfft(x, n=2 * n_samples, axis=1)
+        autocorrelation = np.fft.irfft(np.abs(spectrum) ** 2, axis=1)[:, :n_samples].mean(axis=0)
+        autocorrelation /= autocorrelation[0]
+        lag = np.arange(n_samples) * dt
+        near = (lag > 0.5 * period) & (lag < 1.5 * period)
+        first_peak = lag[near][np.argmax(autocorrelation[near])]
+        assert first_peak == pytest.approx(period, rel=0.05)
+        cycles = 4
+        window = (lag > (cycles - 0.5) * period) & (lag < (cycles + 0.5) * period)
+        envelope = autocorrelation[window].max()
+        # R(kT)/R(0) = exp(−ζ ω k T) = exp(−2π ζ k) for a lightly damped mode
+        assert -np.log(envelope) / (2 * np.pi * cycles) == pytest.approx(zeta, rel=0.25)
+
+
+def test_storm_vertical_acceleration_band_and_rms_fit_the_spec():
+    frequency = np.linspace(0.01, 1.0, 4000)
+    positions = np.linspace(250, 4750, 19)
+    psd = np.mean(
+        [deck_motion_spectra(BRIDGE, STORM, frequency, s, "acceleration")["vertical"] for s in positions], axis=0
+    )
+    assert 0.15 <= frequency[np.argmax(psd)] <= 0.3  # sickness-relevant band (spec)
+    # closed-form σ over the band vs a simulation averaged over the same positions
+    sigma_closed = np.sqrt(np.trapezoid(psd, frequency))
+    assert 0.05 <= sigma_closed <= 0.2
+    generator = DeckMotionGenerator(BRIDGE, STORM, len(positions), 0.1, np.random.default_rng(2))
+    motion = generator.step(np.broadcast_to(positions[:, None, None], (len(positions), 6000, 1)))
+    sigma_simulated = motion.acceleration[..., 1].std()
+    # the coloured load's broadband part above 1 Hz is outside the closed-form band: allow 10 %
+    assert sigma_simulated == pytest.approx(sigma_closed, rel=0.1)
+    lateral = deck_motion_spectra(BRIDGE, STORM, np.linspace(1e-3, 0.2, 20000), 2500.0, "displacement")["lateral"]
+    assert 0.2 <= np.sqrt(np.trapezoid(lateral, dx=np.diff(np.linspace(1e-3, 0.2, 20000))[0])) <= 1.0
+
+
+def test_no_motion_at_the_anchored_ends_or_off_the_bridge():
+    generator = DeckMotionGenerator(BRIDGE, STORM, 3, 0.005, np.random.default_rng(0))
+    positions = np.array([0.0, LENGTH, -10.0, LENGTH + 10.0])
+    motion = generator.step(np.broadcast_to(positions, (3, 20, 4)), along_deck_speed=np.full(3, 20.0))
+    assert np.abs(motion.displacement[:, :, :2]).max() < 1e-12
+    assert np.all(motion.displacement[:, :, 2:] == 0) and np.all(motion.acceleration[:, :, 2:] == 0)
+
+
+def test_convective_velocity_matches_the_derivative_along_the_path():
+    generator = DeckMotionGenerator(BRIDGE, STORM, 4, 0.005, np.random.default_rng(9))
+    speed = 30.0
+    time = np.arange(400) * 0.005
+    path = 1000.0 + speed * time
+    motion = generator.step(np.broadcast_to(path[None, :, None], (4, 400, 1)), along_deck_speed=np.full(4, speed))
+    numerical = np.gradient(motion.displacement[:, :, 0, :], 0.005, axis=1)[:, 5:-5]
+    reported = motion.velocity[:, 5:-5, 0, :]
+    scale = np.abs(reported).max(axis=(0, 1))
+    assert np.all(np.abs(numerical - reported).max(axis=(0, 1)) < 0.01 * scale)
+
+
+def test_same_seed_same_motion_independent_vehicles_and_shared_mode():
+    positions = np.full((6, 2000, 1), 1300.0)
+
+    def run(seed, shared=False):
+        return DeckMotionGenerator(BRIDGE, STORM, 6, 0.1, np.random.default_rng(seed), shared=shared).step(positions)
+
+    a, b = run(4), run(4)
+    assert np.array_equal(a.displacement, b.displacement) and np.array_equal(a.acceleration, b.acceleration)
+    # independence across the batch: 300 vehicle pairs, correlation at one instant (σ ≈ 1/√300 = 0.06)
+    many = DeckMotionGenerator(BRIDGE, STORM, 600, 0.1, np.random.default_rng(8)).step(np.full((600, 1, 1), 1300.0))
+    vertical = many.displacement[:, 0, 0, 1]
+    assert abs(np.corrcoef(vertical[0::2], vertical[1::2])[0, 1]) < 0.25
+    shared = run(4, shared=True).displacement
+    assert np.array_equal(shared[0], shared[5])
+
+
+def test_masked_reset_and_still_storm():
+    generator = DeckMotionGenerator(BRIDGE, STORM, 4, 0.1, np.random.default_rng(1))
+    generator.step(np.full((4, 10, 1), 100.0))
+    before = generator._state.copy()
+    generator.reset(np.array([False, True, False, False]))
+    changed = np.any(generator._state != before, axis=(1, 2))
+    assert changed.tolist() == [False, True, False, False]
+    assert generator.time.tolist() == pytest.approx([1.0, 0.0, 1.0, 1.0])
+    still = DeckMotionGenerator(BRIDGE, load_storm("none"), 2, 0.1, np.random.default_rng(1))
+    assert np.all(still.step(np.full((2, 5, 2), 2500.0)).acceleration == 0)
+
+
+def test_mode_count_mismatch_is_a_clear_error():
+    storm = STORM.model_copy(update={"deck_motion": DeckMotionRms(lateral=[0.1], vertical=[0.1], roll_deg=[0.1])})
+    with pytest.raises(ValueError, match="deck_motion.lateral has 1 values, bridge 'bjornafjorden' has 4 lateral"):
+        mode_set(BRIDGE, storm)
+
+
+def test_bridge_config_rejects_inconsistent_mode_lists():
+    with pytest.raises(ValueError, match="one length"):
+        ModeFamily(mode_numbers=[1, 2], periods=[5.0], damping_ratios=[0.02, 0.02])
