@@ -94,6 +94,8 @@ _N_RIDE_INPUTS = 11  # road z (4), road ż (4), body heave force, roll moment, p
 (P_MASS, P_SPRUNG, P_UNSPRUNG_F, P_UNSPRUNG_R, P_LF, P_LR, P_HS, P_HRC_F, P_HRC_R, P_HRC, P_RW, P_IZ, P_TF, P_TR,
  P_KT, P_CA_FRONT, P_CA_REAR, P_MU, P_CRR, P_DRAG, P_LOW_SPEED) = range(21)
 _N_PARAMS = 21
+_N_OUTPUT_COLUMNS = 20  # speed, v_y, ω_z, accel_cog (3), angular velocity (3) and acceleration (3), roll, pitch,
+_OUT_LOADS = 14  # wheel loads (4) from this column, then slip angles (2)
 _INPUT_FIELDS = tuple(field.name for field in dataclasses.fields(ChassisInputs))  # kernel argument order
 
 
@@ -233,6 +235,13 @@ class _RideMatrices:
     accel_state: np.ndarray  # rows of A for q̈ (7, 14)
     accel_input: np.ndarray  # rows of B for q̈ (7, 11)
 
+    @cached_property
+    def packed(self) -> np.ndarray:
+        """[[Φ, Γ], [heave, roll, pitch rows of A, B]] (17, 25), C-contiguous, for the kernel."""
+        top = np.hstack([self.transition, self.input_gain])
+        bottom = np.hstack([self.accel_state[:3], self.accel_input[:3]])
+        return np.ascontiguousarray(np.vstack([top, bottom]))
+
 
 class CarModel:
     """A car behind the :class:`~kinetosis.envs.vehicles.protocol.VehicleModel` contract.
@@ -305,20 +314,25 @@ class CarModel:
         return state
 
     def _check(self, state: np.ndarray, inputs: ChassisInputs, sequence: bool) -> tuple[int, ...]:
-        lead = inputs.check(self.n_axles, self.n_wheels, sequence=sequence)
+        shapes = tuple(np.shape(getattr(inputs, name)) for name in _INPUT_FIELDS)
+        lead = shapes[0]
+        expected = (lead, lead + (2,), lead + (4,), lead + (4,), lead, lead + (6,), lead)
+        if shapes != expected or len(lead) != (2 if sequence else 1):
+            lead = inputs.check(self.n_axles, self.n_wheels, sequence=sequence)  # raises, naming the field
         if np.shape(state) != (lead[0], N_STATES):
             raise ValueError(f"state: shape {np.shape(state)}, expected ({lead[0]}, {N_STATES}) for {lead[0]} vehicles")
         return lead
 
-    def _run(self, state: np.ndarray, fields: list[np.ndarray], dt: float, n_vehicles: int,
-             n_steps: int) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-        """Call the compiled kernel on inputs that carry a time axis (N, n_steps, ...)."""
-        ride = self.ride_matrices(dt)
-        outputs = _empty_outputs(n_vehicles, n_steps)
-        new_state = np.array(state, dtype=np.float64, order="C")
-        _car_kernel(new_state, *fields, float(dt), self.packed_params, self._static_wheel_loads, ride.transition,
-                    ride.input_gain, ride.accel_state, ride.accel_input, *outputs.values())
-        return new_state, outputs
+    def _outputs(self, packed: np.ndarray) -> ChassisOutputs:
+        """Views of the kernel's packed output columns (N, [k,] 20) as :class:`ChassisOutputs`."""
+        lead = packed.shape[:-1]
+        no_seats = np.zeros(lead + (0,))
+        return ChassisOutputs(
+            speed=packed[..., 0], lateral_velocity=packed[..., 1], yaw_rate=packed[..., 2],
+            accel_cog=packed[..., 3:6], angular_velocity=packed[..., 6:9], angular_acceleration=packed[..., 9:12],
+            roll=packed[..., 12], pitch=packed[..., 13], seat_heave=no_seats, seat_heave_accel=no_seats,
+            wheel_loads=packed[..., _OUT_LOADS:_OUT_LOADS + 4], slip_angles=packed[..., 18:20],
+        )
 
     def substeps(self, state: np.ndarray, inputs: ChassisInputs, dt: float,
                  n: int) -> tuple[np.ndarray, ChassisOutputs]:
@@ -326,22 +340,22 @@ class CarModel:
         lead = self._check(state, inputs, sequence=True)
         if lead[1] != n:
             raise ValueError(f"substeps: inputs carry {lead[1]} steps, n = {n}")
-        fields = [np.ascontiguousarray(getattr(inputs, name), dtype=np.float64) for name in _INPUT_FIELDS]
-        new_state, outputs = self._run(state, fields, dt, lead[0], n)
-        outputs["seat_heave"] = np.zeros((lead[0], n, 0))
-        outputs["seat_heave_accel"] = np.zeros((lead[0], n, 0))
-        return new_state, ChassisOutputs(**outputs)
+        new_state = np.array(state, dtype=np.float64, order="C")
+        packed = np.empty(lead + (_N_OUTPUT_COLUMNS,))
+        _kernel_sequence(new_state, *(np.ascontiguousarray(getattr(inputs, name), dtype=np.float64)
+                                      for name in _INPUT_FIELDS),
+                         float(dt), self.packed_params, self._static_wheel_loads, self.ride_matrices(dt).packed, packed)
+        return new_state, self._outputs(packed)
 
     def substep(self, state: np.ndarray, inputs: ChassisInputs, dt: float) -> tuple[np.ndarray, ChassisOutputs]:
         """Advance every vehicle by ``dt`` [s] (compiled path); outputs describe the end of the step."""
         (n,) = self._check(state, inputs, sequence=False)
-        fields = []
-        for name in _INPUT_FIELDS:
-            array = np.ascontiguousarray(getattr(inputs, name), dtype=np.float64)
-            fields.append(array.reshape((n, 1) + array.shape[1:]))
-        new_state, outputs = self._run(state, fields, dt, n, 1)
-        single = {name: array[:, 0] for name, array in outputs.items()}
-        return new_state, ChassisOutputs(seat_heave=np.zeros((n, 0)), seat_heave_accel=np.zeros((n, 0)), **single)
+        new_state = np.array(state, dtype=np.float64, order="C")
+        packed = np.empty((n, _N_OUTPUT_COLUMNS))
+        _kernel_single(new_state, *(np.ascontiguousarray(getattr(inputs, name), dtype=np.float64)
+                                    for name in _INPUT_FIELDS),
+                       float(dt), self.packed_params, self._static_wheel_loads, self.ride_matrices(dt).packed, packed)
+        return new_state, self._outputs(packed)
 
     def substep_reference(self, state: np.ndarray, inputs: ChassisInputs,
                           dt: float) -> tuple[np.ndarray, ChassisOutputs]:
@@ -368,22 +382,6 @@ class CarModel:
         sin_grade = inputs.grade / np.sqrt(1.0 + inputs.grade**2)
         return _wheel_loads_numpy(p, self._static_wheel_loads, state[:, 3] + GRAVITY * sin_grade,
                                   state[:, 4], inputs.aero[:, 1], state[:, _RIDE + 3:_RIDE + 7], inputs.road_z)
-
-
-def _empty_outputs(n: int, steps: int) -> dict[str, np.ndarray]:
-    """Output arrays for the kernel, in the kernel's argument order."""
-    return {
-        "speed": np.empty((n, steps)),
-        "lateral_velocity": np.empty((n, steps)),
-        "yaw_rate": np.empty((n, steps)),
-        "accel_cog": np.empty((n, steps, 3)),
-        "angular_velocity": np.empty((n, steps, 3)),
-        "angular_acceleration": np.empty((n, steps, 3)),
-        "roll": np.empty((n, steps)),
-        "pitch": np.empty((n, steps)),
-        "wheel_loads": np.empty((n, steps, 4)),
-        "slip_angles": np.empty((n, steps, 2)),
-    }
 
 
 # ---------------------------------------------------------------------------------------------
@@ -536,119 +534,127 @@ def _slip_angles_scalar(p, speed, lateral_velocity, yaw_rate, steer, ground_vy):
 
 
 @njit(cache=True)
-def _car_kernel(state, steer_all, axle_force_all, road_z_all, road_zdot_all, ground_vy_all, aero_all, grade_all,
-                dt, p, static, transition, input_gain, accel_state, accel_input,
-                out_speed, out_vy, out_yaw_rate, out_accel, out_angular_velocity, out_angular_accel, out_roll,
-                out_pitch, out_loads, out_slip):
-    n_vehicles, n_steps = steer_all.shape
-    n_ride = transition.shape[0]
-    n_inputs = input_gain.shape[1]
+def _vehicle_step(state_row, steer, axle_force, road_z, road_zdot, ground_vy, aero, grade, dt, p, static,
+          matrices, out, loads, wheel_fx, wheel_fy, ride_inputs, new_ride):
+    """One vehicle, one substep: updates ``state_row`` in place and writes :data:`OUTPUT_COLUMNS` into ``out``.
+
+    ``matrices`` is [[Φ, Γ], [heave, roll, pitch rows of A, B]] (17, 25); the last five arguments are scratch.
+    """
+    n_ride = 2 * len(RIDE_COORDINATES)
+    n_inputs = _N_RIDE_INPUTS
     mass, mu = p[P_MASS], p[P_MU]
-    loads = np.empty(4)
-    wheel_fx = np.empty(4)
-    wheel_fy = np.empty(4)
-    ride_inputs = np.empty(n_inputs)
-    new_ride = np.empty(n_ride)
+    ride = state_row[_RIDE:]  # read before the state row is overwritten at the end
+    sin_grade = grade / np.sqrt(1.0 + grade * grade)
+    speed, vy, yaw_rate, ax_last, ay_last = state_row[0], state_row[1], state_row[2], state_row[3], state_row[4]
+
+    _wheel_loads_scalar(p, static, ax_last + GRAVITY * sin_grade, ay_last, aero[1], ride, road_z, loads)
+    front_slip, rear_slip, front_forward = _slip_angles_scalar(p, speed, vy, yaw_rate, steer,
+                                                               ground_vy)
+    cos_steer, sin_steer = np.cos(steer), np.sin(steer)
+    carried_sum = 0.0
+    for w in range(4):
+        carried = max(loads[w], 0.0)
+        carried_sum += carried
+        limit = 0.99 * mu * carried
+        wheel_fx[w] = min(max(0.5 * axle_force[w // 2], -limit), limit)
+    resistance = p[P_DRAG] * speed**2 + p[P_CRR] * carried_sum * np.tanh(speed / 0.1)
+    other_x = aero[0] - resistance - mass * GRAVITY * sin_grade
+    tyre_x = (wheel_fx[0] + wheel_fx[1]) * cos_steer + wheel_fx[2] + wheel_fx[3]
+    holding = -mass * (speed / dt + vy * yaw_rate) - other_x
+    if speed + dt * ((tyre_x + other_x) / mass + vy * yaw_rate) < 0.0 and tyre_x < 0.0:
+        scale = min(max(holding / tyre_x, 0.0), 1.0)
+        for w in range(4):
+            wheel_fx[w] = wheel_fx[w] * scale
+    for w in range(4):
+        carried = max(loads[w], 0.0)
+        usage = abs(wheel_fx[w]) / max(mu * carried, 1e-9)
+        slip = front_slip if w < 2 else rear_slip
+        per_load = p[P_CA_FRONT] if w < 2 else p[P_CA_REAR]
+        wheel_fy[w] = brush_lateral_force_scalar(slip, loads[w], per_load * max(carried, 1.0),
+                                                 mu * np.sqrt(1.0 - usage * usage))
+    fx_front, fx_rear = wheel_fx[0] + wheel_fx[1], wheel_fx[2] + wheel_fx[3]
+    fy_front, fy_rear = wheel_fy[0] + wheel_fy[1], wheel_fy[2] + wheel_fy[3]
+    force_x = fx_front * cos_steer - fy_front * sin_steer + fx_rear + other_x
+    front_lateral_force = fx_front * sin_steer + fy_front * cos_steer
+    force_y = front_lateral_force + fy_rear + aero[1]
+    moment_z = p[P_LF] * front_lateral_force - p[P_LR] * fy_rear + aero[5]
+
+    new_speed = max(speed + dt * (force_x / mass + vy * yaw_rate), 0.0)
+    stiffness_front = p[P_CA_FRONT] * (max(loads[0], 0.0) + max(loads[1], 0.0)) * cos_steer / front_forward
+    stiffness_rear = p[P_CA_REAR] * (max(loads[2], 0.0) + max(loads[3], 0.0)) / max(speed, p[P_LOW_SPEED])
+    j11 = -(stiffness_front + stiffness_rear) / mass
+    j12 = (-p[P_LF] * stiffness_front + p[P_LR] * stiffness_rear) / mass - speed
+    j21 = (-p[P_LF] * stiffness_front + p[P_LR] * stiffness_rear) / p[P_IZ]
+    j22 = -(p[P_LF] ** 2 * stiffness_front + p[P_LR] ** 2 * stiffness_rear) / p[P_IZ]
+    rhs_y = dt * (force_y / mass - speed * yaw_rate)
+    rhs_r = dt * (moment_z / p[P_IZ])
+    a11, a12, a21, a22 = 1.0 - dt * j11, -dt * j12, -dt * j21, 1.0 - dt * j22
+    determinant = a11 * a22 - a12 * a21
+    delta_vy = (a22 * rhs_y - a12 * rhs_r) / determinant
+    delta_r = (a11 * rhs_r - a21 * rhs_y) / determinant
+    new_vy, new_yaw_rate = vy + delta_vy, yaw_rate + delta_r
+    accel_x = (new_speed - speed) / dt - vy * yaw_rate
+    accel_y = delta_vy / dt + new_speed * new_yaw_rate
+
+    for w in range(4):
+        ride_inputs[w] = road_z[w]
+        ride_inputs[4 + w] = road_zdot[w]
+    ride_inputs[8] = aero[2]
+    ride_inputs[9] = (p[P_HS] - p[P_HRC]) * (p[P_SPRUNG] * accel_y - aero[1]) + aero[3]
+    ride_inputs[10] = p[P_HS] * (aero[0] - p[P_SPRUNG] * (accel_x + GRAVITY * sin_grade)) + aero[4]
+    for r in range(n_ride):
+        total = 0.0
+        for c in range(n_ride):
+            total += matrices[r, c] * ride[c]
+        for c in range(n_inputs):
+            total += matrices[r, n_ride + c] * ride_inputs[c]
+        new_ride[r] = total
+    heave_accel = 0.0
+    roll_accel = 0.0
+    pitch_accel = 0.0
+    for c in range(n_ride):
+        heave_accel += matrices[n_ride + 0, c] * new_ride[c]
+        roll_accel += matrices[n_ride + 1, c] * new_ride[c]
+        pitch_accel += matrices[n_ride + 2, c] * new_ride[c]
+    for c in range(n_inputs):
+        heave_accel += matrices[n_ride + 0, n_ride + c] * ride_inputs[c]
+        roll_accel += matrices[n_ride + 1, n_ride + c] * ride_inputs[c]
+        pitch_accel += matrices[n_ride + 2, n_ride + c] * ride_inputs[c]
+
+    state_row[0], state_row[1], state_row[2], state_row[3], state_row[4] = (new_speed, new_vy, new_yaw_rate,
+                                                                         accel_x, accel_y)
+    for r in range(n_ride):
+        state_row[_RIDE + r] = new_ride[r]
+    _wheel_loads_scalar(p, static, accel_x + GRAVITY * sin_grade, accel_y, aero[1], new_ride, road_z,
+                        out[_OUT_LOADS:_OUT_LOADS + 4])
+    out_front, out_rear, _ = _slip_angles_scalar(p, new_speed, new_vy, new_yaw_rate, steer, ground_vy)
+    out[0], out[1], out[2] = new_speed, new_vy, new_yaw_rate
+    out[3], out[4], out[5] = accel_x, accel_y, heave_accel  # accel_cog
+    out[6], out[7], out[8] = new_ride[8], new_ride[9], new_yaw_rate  # angular_velocity
+    out[9], out[10], out[11] = roll_accel, pitch_accel, delta_r / dt  # angular_acceleration
+    out[12], out[13] = new_ride[1], new_ride[2]  # roll, pitch
+    out[18], out[19] = out_front, out_rear  # slip_angles
+
+
+@njit(cache=True)
+def _kernel_sequence(state, steer, axle_force, road_z, road_zdot, ground_vy, aero, grade, dt, p, static, matrices,
+                     out):
+    """``n_steps`` substeps of every vehicle; inputs (N, n_steps, ...), outputs (N, n_steps, 20)."""
+    n_vehicles, n_steps = steer.shape
+    scratch = np.empty((5, 16))
     for i in range(n_vehicles):
         for k in range(n_steps):
-            steer = steer_all[i, k]
-            grade = grade_all[i, k]
-            sin_grade = grade / np.sqrt(1.0 + grade * grade)
-            aero = aero_all[i, k]
-            road_z = road_z_all[i, k]
-            speed, vy, yaw_rate, ax_last, ay_last = state[i, 0], state[i, 1], state[i, 2], state[i, 3], state[i, 4]
-            ride = state[i, _RIDE:]
+            _vehicle_step(state[i], steer[i, k], axle_force[i, k], road_z[i, k], road_zdot[i, k],
+                          ground_vy[i, k], aero[i, k], grade[i, k], dt, p, static, matrices, out[i, k],
+                          scratch[0, :4], scratch[1, :4], scratch[2, :4], scratch[3, :_N_RIDE_INPUTS], scratch[4, :14])
 
-            _wheel_loads_scalar(p, static, ax_last + GRAVITY * sin_grade, ay_last, aero[1], ride, road_z, loads)
-            front_slip, rear_slip, front_forward = _slip_angles_scalar(p, speed, vy, yaw_rate, steer,
-                                                                       ground_vy_all[i, k])
-            cos_steer, sin_steer = np.cos(steer), np.sin(steer)
-            carried_sum = 0.0
-            for w in range(4):
-                carried = max(loads[w], 0.0)
-                carried_sum += carried
-                limit = 0.99 * mu * carried
-                wheel_fx[w] = min(max(0.5 * axle_force_all[i, k, w // 2], -limit), limit)
-            resistance = p[P_DRAG] * speed**2 + p[P_CRR] * carried_sum * np.tanh(speed / 0.1)
-            other_x = aero[0] - resistance - mass * GRAVITY * sin_grade
-            tyre_x = (wheel_fx[0] + wheel_fx[1]) * cos_steer + wheel_fx[2] + wheel_fx[3]
-            holding = -mass * (speed / dt + vy * yaw_rate) - other_x
-            if speed + dt * ((tyre_x + other_x) / mass + vy * yaw_rate) < 0.0 and tyre_x < 0.0:
-                scale = min(max(holding / tyre_x, 0.0), 1.0)
-                for w in range(4):
-                    wheel_fx[w] = wheel_fx[w] * scale
-            for w in range(4):
-                carried = max(loads[w], 0.0)
-                usage = abs(wheel_fx[w]) / max(mu * carried, 1e-9)
-                slip = front_slip if w < 2 else rear_slip
-                per_load = p[P_CA_FRONT] if w < 2 else p[P_CA_REAR]
-                wheel_fy[w] = brush_lateral_force_scalar(slip, loads[w], per_load * max(carried, 1.0),
-                                                         mu * np.sqrt(1.0 - usage * usage))
-            fx_front, fx_rear = wheel_fx[0] + wheel_fx[1], wheel_fx[2] + wheel_fx[3]
-            fy_front, fy_rear = wheel_fy[0] + wheel_fy[1], wheel_fy[2] + wheel_fy[3]
-            force_x = fx_front * cos_steer - fy_front * sin_steer + fx_rear + other_x
-            front_lateral_force = fx_front * sin_steer + fy_front * cos_steer
-            force_y = front_lateral_force + fy_rear + aero[1]
-            moment_z = p[P_LF] * front_lateral_force - p[P_LR] * fy_rear + aero[5]
 
-            new_speed = max(speed + dt * (force_x / mass + vy * yaw_rate), 0.0)
-            stiffness_front = p[P_CA_FRONT] * (max(loads[0], 0.0) + max(loads[1], 0.0)) * cos_steer / front_forward
-            stiffness_rear = p[P_CA_REAR] * (max(loads[2], 0.0) + max(loads[3], 0.0)) / max(speed, p[P_LOW_SPEED])
-            j11 = -(stiffness_front + stiffness_rear) / mass
-            j12 = (-p[P_LF] * stiffness_front + p[P_LR] * stiffness_rear) / mass - speed
-            j21 = (-p[P_LF] * stiffness_front + p[P_LR] * stiffness_rear) / p[P_IZ]
-            j22 = -(p[P_LF] ** 2 * stiffness_front + p[P_LR] ** 2 * stiffness_rear) / p[P_IZ]
-            rhs_y = dt * (force_y / mass - speed * yaw_rate)
-            rhs_r = dt * (moment_z / p[P_IZ])
-            a11, a12, a21, a22 = 1.0 - dt * j11, -dt * j12, -dt * j21, 1.0 - dt * j22
-            determinant = a11 * a22 - a12 * a21
-            delta_vy = (a22 * rhs_y - a12 * rhs_r) / determinant
-            delta_r = (a11 * rhs_r - a21 * rhs_y) / determinant
-            new_vy, new_yaw_rate = vy + delta_vy, yaw_rate + delta_r
-            accel_x = (new_speed - speed) / dt - vy * yaw_rate
-            accel_y = delta_vy / dt + new_speed * new_yaw_rate
-
-            for w in range(4):
-                ride_inputs[w] = road_z[w]
-                ride_inputs[4 + w] = road_zdot_all[i, k, w]
-            ride_inputs[8] = aero[2]
-            ride_inputs[9] = (p[P_HS] - p[P_HRC]) * (p[P_SPRUNG] * accel_y - aero[1]) + aero[3]
-            ride_inputs[10] = p[P_HS] * (aero[0] - p[P_SPRUNG] * (accel_x + GRAVITY * sin_grade)) + aero[4]
-            for r in range(n_ride):
-                total = 0.0
-                for c in range(n_ride):
-                    total += transition[r, c] * ride[c]
-                for c in range(n_inputs):
-                    total += input_gain[r, c] * ride_inputs[c]
-                new_ride[r] = total
-            heave_accel = 0.0
-            roll_accel = 0.0
-            pitch_accel = 0.0
-            for c in range(n_ride):
-                heave_accel += accel_state[0, c] * new_ride[c]
-                roll_accel += accel_state[1, c] * new_ride[c]
-                pitch_accel += accel_state[2, c] * new_ride[c]
-            for c in range(n_inputs):
-                heave_accel += accel_input[0, c] * ride_inputs[c]
-                roll_accel += accel_input[1, c] * ride_inputs[c]
-                pitch_accel += accel_input[2, c] * ride_inputs[c]
-
-            state[i, 0], state[i, 1], state[i, 2], state[i, 3], state[i, 4] = (new_speed, new_vy, new_yaw_rate,
-                                                                             accel_x, accel_y)
-            for r in range(n_ride):
-                state[i, _RIDE + r] = new_ride[r]
-            _wheel_loads_scalar(p, static, accel_x + GRAVITY * sin_grade, accel_y, aero[1], new_ride, road_z,
-                                out_loads[i, k])
-            out_front, out_rear, _ = _slip_angles_scalar(p, new_speed, new_vy, new_yaw_rate, steer, ground_vy_all[i, k])
-            out_speed[i, k] = new_speed
-            out_vy[i, k] = new_vy
-            out_yaw_rate[i, k] = new_yaw_rate
-            out_accel[i, k, 0], out_accel[i, k, 1], out_accel[i, k, 2] = accel_x, accel_y, heave_accel
-            out_angular_velocity[i, k, 0] = new_ride[8]
-            out_angular_velocity[i, k, 1] = new_ride[9]
-            out_angular_velocity[i, k, 2] = new_yaw_rate
-            out_angular_accel[i, k, 0], out_angular_accel[i, k, 1] = roll_accel, pitch_accel
-            out_angular_accel[i, k, 2] = delta_r / dt
-            out_roll[i, k] = new_ride[1]
-            out_pitch[i, k] = new_ride[2]
-            out_slip[i, k, 0], out_slip[i, k, 1] = out_front, out_rear
+@njit(cache=True)
+def _kernel_single(state, steer, axle_force, road_z, road_zdot, ground_vy, aero, grade, dt, p, static, matrices,
+                   out):
+    """One substep of every vehicle; inputs (N, ...), outputs (N, 20)."""
+    scratch = np.empty((5, 16))
+    for i in range(steer.shape[0]):
+        _vehicle_step(state[i], steer[i], axle_force[i], road_z[i], road_zdot[i], ground_vy[i], aero[i],
+                      grade[i], dt, p, static, matrices, out[i],
+                      scratch[0, :4], scratch[1, :4], scratch[2, :4], scratch[3, :_N_RIDE_INPUTS], scratch[4, :14])
