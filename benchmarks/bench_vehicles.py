@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from kinetosis.envs.vehicles.bus import Bus
+from kinetosis.envs.vehicles.car import CarModel
 from kinetosis.envs.vehicles.protocol import ChassisInputs
 
 DT = 0.005
@@ -37,6 +38,11 @@ CASES = [
     Case("bus", Bus.from_config, 256, 20, 1_000_000),
     Case("bus", Bus.from_config, 1, 1, 50_000),
     Case("bus", Bus.from_config, 256, 20, 1_000_000, path="numpy"),
+    Case("car", CarModel.from_config, 1, 20, 50_000),
+    Case("car", CarModel.from_config, 256, 20, 1_000_000),
+    Case("car", CarModel.from_config, 1, 1, 50_000),
+    Case("car", CarModel.from_config, 256, 1, 1_000_000),
+    Case("car", CarModel.from_config, 256, 20, 1_000_000, path="numpy"),
 ]
 
 

@@ -49,7 +49,7 @@ algebraic loop loads → tyre forces → accelerations at the cost of a one-subs
 
 Frames and signs follow :mod:`.protocol`. The state array is (N, 19), columns :data:`STATE_NAMES`.
 ``CarModel.substep`` / ``substeps`` run one numba-compiled kernel (loops over time and vehicles
-inside), ``substep_reference`` / ``substeps_reference`` the same equations in batched numpy;
+inside), ``reference_substep`` / ``reference_substeps`` the same equations in batched numpy;
 tests show that they agree.
 """
 
@@ -276,6 +276,16 @@ class CarModel:
         self._ride_cache: dict[float, _RideMatrices] = {}
         self._static_wheel_loads = params.static_wheel_loads
 
+    @classmethod
+    def from_config(cls, name_or_path: str | Path = "saloon", **options) -> CarModel:
+        """A car from a shipped config name (``"saloon"``, ``"suv"``, ``"pod"``...) or a YAML path."""
+        return cls(load_car_params(name_or_path), **options)
+
+    @property
+    def n_states(self) -> int:
+        """Columns of the state array."""
+        return N_STATES
+
     @cached_property
     def packed_params(self) -> np.ndarray:
         """Scalars for the kernel, indexed by the ``P_*`` constants."""
@@ -357,21 +367,21 @@ class CarModel:
                        float(dt), self.packed_params, self._static_wheel_loads, self.ride_matrices(dt).packed, packed)
         return new_state, self._outputs(packed)
 
-    def substep_reference(self, state: np.ndarray, inputs: ChassisInputs,
+    def reference_substep(self, state: np.ndarray, inputs: ChassisInputs,
                           dt: float) -> tuple[np.ndarray, ChassisOutputs]:
         """:meth:`substep` in batched numpy (the reference the compiled kernel is tested against)."""
         self._check(state, inputs, sequence=False)
         return _reference_step(self, np.asarray(state, dtype=float), inputs, float(dt))
 
-    def substeps_reference(self, state: np.ndarray, inputs: ChassisInputs, dt: float,
+    def reference_substeps(self, state: np.ndarray, inputs: ChassisInputs, dt: float,
                            n: int) -> tuple[np.ndarray, ChassisOutputs]:
-        """:meth:`substeps` in numpy, one :meth:`substep_reference` per time step."""
+        """:meth:`substeps` in numpy, one :meth:`reference_substep` per time step."""
         self._check(state, inputs, sequence=True)
         collected = []
         for k in range(n):
             step_inputs = ChassisInputs(**{f.name: getattr(inputs, f.name)[:, k]
                                            for f in dataclasses.fields(ChassisInputs)})
-            state, outputs = self.substep_reference(state, step_inputs, dt)
+            state, outputs = self.reference_substep(state, step_inputs, dt)
             collected.append(outputs)
         return state, ChassisOutputs(**{name: np.stack([getattr(o, name) for o in collected], axis=1)
                                         for name in ChassisOutputs.field_names()})

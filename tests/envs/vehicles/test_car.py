@@ -44,8 +44,8 @@ def saloon():
 
 def test_every_shipped_car_loads_and_meets_the_contract():
     for name in SHIPPED:
-        model = CarModel(load_car_params(name))
-        assert isinstance(model, VehicleModel)
+        model = CarModel.from_config(name)
+        assert isinstance(model, VehicleModel) and model.n_states == len(STATE_NAMES)
         assert model.initial_state(3, 10.0).shape == (3, len(STATE_NAMES))
         assert model.seat_positions.shape[1] == 3 and len(model.seat_positions) >= 4
 
@@ -281,7 +281,7 @@ def test_numba_kernel_equals_numpy_reference(name):
     state[:3, 0] = [0.0, 0.3, 1.2]  # standing and crawling cars take the low-speed branches
     inputs = random_inputs(rng, n, steps)
     fast_state, fast = model.substeps(state, inputs, 0.005, steps)
-    slow_state, slow = model.substeps_reference(state, inputs, 0.005, steps)
+    slow_state, slow = model.reference_substeps(state, inputs, 0.005, steps)
     np.testing.assert_allclose(fast_state, slow_state, rtol=1e-9, atol=1e-9)
     for field in fast.field_names():
         np.testing.assert_allclose(getattr(fast, field), getattr(slow, field), rtol=1e-9, atol=1e-7, err_msg=field)
