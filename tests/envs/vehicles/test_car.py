@@ -5,6 +5,8 @@ import dataclasses
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from kinetosis.envs.config import ConfigError, load_yaml, shipped_config
 from kinetosis.envs.vehicles.car import GRAVITY, STATE_NAMES, CarModel, CarParams, load_car_params, ride_system
 from kinetosis.envs.vehicles.protocol import ChassisInputs, VehicleModel
@@ -84,6 +86,22 @@ def test_zero_excitation_at_rest_gives_zero_motion_and_loads_carry_the_weight(na
     # Axle loads from the moment balance about the other axle (unsprung masses sit on their own axle).
     front = (p.sprung_mass * p.cog_to_rear_axle / p.wheelbase + p.unsprung_mass_front_axle) * GRAVITY
     np.testing.assert_allclose(single.wheel_loads[:, :2].sum(axis=1), front, rtol=1e-12)
+
+
+@settings(max_examples=15, deadline=None)
+@given(sprung=st.floats(600, 3000), unsprung_front=st.floats(40, 200), unsprung_rear=st.floats(40, 200),
+       l_f=st.floats(0.6, 2.0), l_r=st.floats(0.6, 2.0))
+def test_static_loads_balance_weight_and_moments_for_any_car(sprung, unsprung_front, unsprung_rear, l_f, l_r):
+    p = load_car_params("saloon").model_copy(update={
+        "sprung_mass": sprung, "unsprung_mass_front_axle": unsprung_front, "unsprung_mass_rear_axle": unsprung_rear,
+        "cog_to_front_axle": l_f, "cog_to_rear_axle": l_r})
+    model = CarModel(p)
+    _, out = model.substep(model.initial_state(1, 0.0), ChassisInputs.zeros(1, 2, 4), 0.005)
+    loads = out.wheel_loads[0]
+    assert loads.sum() == pytest.approx((sprung + unsprung_front + unsprung_rear) * GRAVITY, rel=1e-12)
+    # Moments about the sprung CoG: the sprung weight has no arm, each axle's unsprung weight sits on its axle.
+    moment = l_f * loads[:2].sum() - l_r * loads[2:].sum()
+    assert moment == pytest.approx((l_f * unsprung_front - l_r * unsprung_rear) * GRAVITY, abs=1e-6 * sprung)
 
 
 def test_static_deflections_of_a_symmetric_car_are_m_g_over_k_per_corner(saloon):
@@ -244,6 +262,17 @@ def test_grade_and_drag_decelerate_as_newton_says(saloon):
     rolling = p.rolling_resistance_coefficient * p.mass * GRAVITY * np.tanh(25.0 / 0.1)
     expected = -(drag + rolling) / p.mass - GRAVITY * 0.05 / np.sqrt(1 + 0.05**2)
     assert out.accel_cog[0, 0] == pytest.approx(expected, rel=1e-9)
+
+
+def test_deck_sway_drags_the_car_sideways_until_the_tyres_stop_slipping(saloon):
+    inputs = with_fields(ChassisInputs.zeros(1, 2, 4), ground_vy=np.array([0.2]))
+    state = saloon.initial_state(1, 20.0)
+    for _ in range(600):
+        state, out = saloon.substep(state, inputs, 0.005)
+    # Steady state: no slip relative to the moving ground, so v_y equals the ground's lateral velocity, no yaw.
+    assert state[0, 1] == pytest.approx(0.2, rel=1e-3)
+    assert abs(state[0, 2]) < 1e-4
+    assert np.all(np.abs(out.slip_angles) < 1e-5)
 
 
 def test_standing_car_does_not_reverse_or_spin_under_brake_and_steer(saloon):
