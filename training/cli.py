@@ -14,7 +14,7 @@ from importlib.metadata import PackageNotFoundError, version
 
 from kinetosis.envs.config import ConfigError
 
-SUBCOMMAND_MODULES: tuple[str, ...] = ("kinetosis.training.analyze",)
+SUBCOMMAND_MODULES: tuple[str, ...] = ("kinetosis.training.analyze", "kinetosis.training.world_cli")
 
 
 def package_version() -> str:
