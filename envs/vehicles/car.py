@@ -8,7 +8,9 @@ Two coupled parts, advanced together in one substep of ``dt`` seconds:
       m (v̇_y + v_x ω_z) = F_xf sin δ + F_yf cos δ + F_yr + F_aero,y
       I_z ω̇_z           = l_f (F_xf sin δ + F_yf cos δ) − l_r F_yr + M_aero,z
 
-  (Jacobson et al., Chalmers *Vehicle Dynamics Compendium*, single-track model; γ the grade angle).
+  (Jacobson et al., Chalmers *Vehicle Dynamics Compendium*, single-track model; γ the grade angle,
+  F_roll = c_rr Σ F_z tanh(v_x / 0.1 m/s) the rolling resistance; the contract's aero input is the
+  wind's load beyond this still-air drag).
   Each axle's lateral force is the sum of two brush tyres (:mod:`.tyres`) at the axle slip angle
   but at their own wheel loads, so lateral load transfer reduces the axle's grip as it saturates.
   Cornering stiffness is proportional to load, C_α = c_α F_z with c_α per axle (CommonRoad's convention,
@@ -43,11 +45,16 @@ roll and pitch moments above reach the ground through the springs) and the road 
 geometric term is the part that does not pass through the springs: the lateral link force at
 the roll-centre height, (m_s a_y − F_aero,y) share_i h_rc,i / t_i, and the unsprung masses'
 inertia, m_u,i a_y r_w / t_i laterally and m_u (a_x + g sin γ) r_w / L longitudinally. In steady
-state the two add up to the textbook totals m a_y h_cg / t and m a_x h_cg / L. The geometric term
+state the two add up to the textbook totals m a_y h_cg / t and m a_x h_cg / L (plus the weight shift
+of the rolled or pitched body; tests check both moment balances). The geometric term
 uses the accelerations of the previous substep (carried in the state), which breaks the
 algebraic loop loads → tyre forces → accelerations at the cost of a one-substep (5 ms) lag.
 
-Frames and signs follow :mod:`.protocol`. The state array is (N, 19), columns :data:`STATE_NAMES`.
+A wheel whose load falls to zero or below has lifted off and its tyre carries no force; the ride
+model itself stays linear (the tyre spring is not released), so lift-off is reported, not simulated.
+
+Frames and signs follow :mod:`.protocol`. The state array is (N, 19), columns :data:`STATE_NAMES`;
+the outputs describe the end of the substep.
 ``CarModel.substep`` / ``substeps`` run one numba-compiled kernel (loops over time and vehicles
 inside), ``reference_substep`` / ``reference_substeps`` the same equations in batched numpy;
 tests show that they agree.
