@@ -189,12 +189,12 @@ def test_step_steer_matches_commonroad_single_track(vehicle_id):
     their_yaw_rate, their_slip = theirs[5], theirs[6]
     ours_yaw_rate = history[:, 0, 2]
     steady = their_yaw_rate[-1]
-    # Time history: within 2 % of the steady yaw rate at every instant (first-order implicit Euler at 1 ms,
-    # a one-substep lag of the load transfer, exact vs small-angle kinematics).
-    assert np.max(np.abs(ours_yaw_rate - their_yaw_rate)) < 0.02 * abs(steady)
-    # Steady state: yaw rate and lateral acceleration v ψ̇ within 0.5 %.
-    assert ours_yaw_rate[-1] == pytest.approx(steady, rel=0.005)
-    assert outputs[-1].accel_cog[0, 1] == pytest.approx(speed * steady, rel=0.005)
+    # Time history: within 1 % of the steady yaw rate at every instant (measured 0.4-0.6 %: first-order implicit
+    # Euler at 1 ms, a one-substep lag of the load transfer, exact vs small-angle kinematics).
+    assert np.max(np.abs(ours_yaw_rate - their_yaw_rate)) < 0.01 * abs(steady)
+    # Steady state: yaw rate and lateral acceleration v ψ̇ within 0.1 % (measured 0.02-0.04 %).
+    assert ours_yaw_rate[-1] == pytest.approx(steady, rel=1e-3)
+    assert outputs[-1].accel_cog[0, 1] == pytest.approx(speed * steady, rel=1e-3)
     # Body slip β = l_r ψ̇/v − α_r is a small difference of two terms (α_r ≈ 5-8 mrad here): within 0.1 mrad.
     ours_slip = np.arctan2(history[-1, 0, 1], history[-1, 0, 0])
     assert ours_slip == pytest.approx(their_slip[-1], abs=1e-4)
@@ -214,7 +214,7 @@ def test_understeer_gradient_matches_the_closed_form(saloon):
     # K_us = m/L (l_r/C_f − l_f/C_r) [rad/(m/s²)] (Jacobson et al., Vehicle Dynamics Compendium, steady cornering)
     closed_form = p.mass / p.wheelbase * (p.cog_to_rear_axle / c_front - p.cog_to_front_axle / c_rear)
     assert closed_form > 0  # the saloon understeers
-    assert measured == pytest.approx(closed_form, rel=0.03)
+    assert measured == pytest.approx(closed_form, rel=0.02)  # measured 0.8 % (brush cubic term at α ≈ 1 mrad)
 
 
 # --- Load transfer: moment balances of the whole car --------------------------------------------------
