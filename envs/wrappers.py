@@ -210,7 +210,10 @@ class SicknessWrapper(gym.Wrapper, gym.utils.RecordConstructorArgs):
     msdv_weight : float
         Cost weight (>= 0) per m²/s³ of MSDV² increment, summed over ``msdv_axes``.
     comfort_weight : float
-        Cost weight (>= 0) per m²/s³ of ∫a_v² dt increment.
+        Cost weight (>= 0) per m²/s³ of ∫a_v² dt increment. The defaults (1.0, 0.05) are the magnitudes of
+        :class:`~kinetosis.envs.reward.RewardWeights`; on ``highway-v0`` with gentle random driving
+        (|a_x| <= 1 m/s², |δ| <= 0.008 rad) one 1-s step measured ΔMSDV² ≈ 0.17–0.24 m²/s³ and
+        Δ∫a_v² dt ≈ 0.85–2.3 m²/s³, costs of about 0.2 and 0.05–0.1 against a base reward in [0, 1].
     msdv_axes : sequence of {"x", "y", "z"}
         Axes metered with Wf for the sickness dose (z is zero in highway-env).
     comfort_preset : str or mapping
