@@ -271,6 +271,20 @@ class Bus:
         """Number of sprung seats (4)."""
         return len(self.seat_names)
 
+    @property
+    def resistance_parameters(self) -> tuple[float, float]:
+        """(½ ρ C_D A [kg/m], rolling coefficient c_rr [-]) of the still-air resistances the model applies."""
+        lon = self.params.longitudinal
+        return 0.5 * lon.air_density * lon.drag_coefficient * lon.frontal_area, lon.rolling_resistance
+
+    @property
+    def aero_geometry(self) -> tuple[float, float, float, float, float]:
+        """Reference geometry for ``world.aero.aero_loads``: frontal area [m²], wheelbase, l_f, h_CoG, Δh [m]."""
+        p = self.params
+        wheelbase = p.front_axle.distance_from_cog + p.rear_axle.distance_from_cog
+        return (p.longitudinal.frontal_area, wheelbase, p.front_axle.distance_from_cog, p.sprung.cog_height,
+                p.sprung.roll_axis_depth)
+
     def _state_space(self) -> tuple[np.ndarray, np.ndarray]:
         """A, B of the ride part, x = [q, q̇], w = [ξ, ξ̇, Q], with the gravity roll stiffness included."""
         system = self.ride_system

@@ -85,8 +85,8 @@ Coefficient = Annotated[float, Field(gt=0.0, le=2.0)]
 WHEEL_NAMES = ("fl", "fr", "rl", "rr")
 RIDE_COORDINATES = ("body.heave", "body.roll", "body.pitch") + tuple(f"wheel_{w}.heave" for w in WHEEL_NAMES)
 STATE_NAMES = (
-    "speed",  # v_x [m/s]
-    "lateral_velocity",  # v_y [m/s], inertial, body frame
+    "v_x",  # v_x [m/s]
+    "v_y",  # v_y [m/s], inertial, body frame
     "yaw_rate",  # ω_z [rad/s]
     "accel_x_last",  # a_x of the last substep [m/s²], for the geometric load transfer
     "accel_y_last",  # a_y of the last substep [m/s²]
@@ -292,6 +292,24 @@ class CarModel:
     def n_states(self) -> int:
         """Columns of the state array."""
         return N_STATES
+
+    @property
+    def static_wheel_loads(self) -> np.ndarray:
+        """Tyre loads at rest on level ground, (4,) [N], wheel order FL, FR, RL, RR."""
+        return self._static_wheel_loads.copy()
+
+    @property
+    def resistance_parameters(self) -> tuple[float, float]:
+        """(½ ρ C_D A [kg/m], rolling coefficient c_rr [-]) of the still-air resistances the model applies."""
+        p = self.params
+        return 0.5 * self.air_density * p.drag_coefficient * p.frontal_area, p.rolling_resistance_coefficient
+
+    @property
+    def aero_geometry(self) -> tuple[float, float, float, float, float]:
+        """Reference geometry for ``world.aero.aero_loads``: frontal area [m²], wheelbase, l_f, h_CoG, Δh [m]."""
+        p = self.params
+        return (p.frontal_area, p.wheelbase, p.cog_to_front_axle, p.sprung_cog_height,
+                p.sprung_cog_height - p.roll_axis_height)
 
     @cached_property
     def packed_params(self) -> np.ndarray:

@@ -1,0 +1,128 @@
+"""``kinetosis/BusBridge-v0``: an intercity bus crosses the Bjørnafjorden floating bridge in a storm.
+
+## Description
+
+The 13-DOF intercity bus (sprung body heave/roll/pitch, two axles, lateral and yaw motion, four
+occupants on sprung seats; ``configs/vehicles/bus_intercity.yaml``) drives the ``bjornafjorden``
+route: a 1.5 km approach, the ≈ 5 km curved floating bridge and a 1.5 km exit. Wind (mean, N400
+turbulence along the path, aerodynamic loads from ``configs/aero/coach.yaml``), the moving bridge
+deck (vertical, lateral and roll modes per storm) and an ISO 8608 road excite it. The policy sets
+the speed profile; the baseline driver model steers (a 40 m preview path follower). Occupants'
+ISO 2631-1 weighted accelerations are metered at every 5 ms physics sample.
+
+## Action Space
+
+``Box(-1, 1, (A,), float32)``; A = 1 in ``action_mode="speed"``, 2 in ``"speed+steer"``.
+
+| index | name | mapping |
+|---|---|---|
+| 0 | acceleration | target longitudinal acceleration: a ≥ 0 → a · accel_max (1.5 m/s²), a < 0 → a · decel_max (3 m/s²) |
+| 1 | steer_correction | added to the driver model's road-wheel angle: a · steer_correction_max (0.02 rad) |
+
+## Observation Space
+
+``Box(-inf, inf, (D,), float32)``, D = 14 + 3K (K = preview_points, default 12 → D = 50). Each field is its
+physical value divided by the scale:
+
+| field | width | unit | scale | meaning |
+|---|---|---|---|---|
+| speed | 1 | m/s | 30 | forward speed v_x |
+| accel_x, accel_y | 1, 1 | m/s² | 3 | CoG acceleration (last physics sample) |
+| lateral_offset | 1 | m | 1 | e_y, left of the lane centre positive |
+| heading_error | 1 | rad | 0.1 | e_ψ |
+| yaw_rate | 1 | rad/s | 0.2 | ω_z |
+| preview_curvature | K | 1/m | 0.005 | route curvature at 0, 25, 50, … m ahead |
+| preview_speed_limit | K | m/s | 30 | speed limit at those points |
+| preview_roughness | K | - | 7 | log4(G_d(n0)/G_d,A(n0)): 0 = class A … 7 = class H |
+| wind_speed | 1 | m/s | 30 | wind at the vehicle |
+| wind_direction | 2 | - | 1 | sin, cos of the wind angle relative to the heading |
+| msdv | 1 | m/s^1.5 | 10 | ISO 2631-1 MSDV so far (Wf, seat, msdv_axes), worst occupant |
+| comfort_rms | 1 | m/s² | 1 | running total value a_v (τ = 1 s), worst occupant |
+| state_of_charge | 1 | - | 1 | battery SoC (1 for the diesel coach) |
+| distance_to_go | 1 | m | route length | |
+| elapsed_time | 1 | s | max_episode_seconds | |
+
+## Rewards
+
+``reward = Σ_i w_i · term_i`` (``kinetosis.envs.reward``); every term is in ``info["reward_terms"]``:
+progress (km), time (s), msdv (ΔMSDV², m²/s³, aggregated over occupants by ``occupant_rule``), comfort
+(Δ∫a_v² dt, m²/s³), lane (∫e_y² dt), energy (net MJ), speed_excess (∫max(v − v_limit, 0)² dt) and terminal
+(1 on a failure). Weights are the ``reward`` field of the scenario (``RewardWeights``).
+
+## Starting State
+
+At static equilibrium on the lane centre at the route start, at ``initial_speed_kmh`` (60 km/h); a fresh
+road, turbulence and deck-motion realisation per episode, drawn from the episode's seed.
+
+## Episode End
+
+Termination: the route's end (success); lane departure (|e_y| > 1.5 m), a wheel's vertical load reaching
+zero (lift-off), roll beyond 0.15 rad (rollover) or a physics blow-up (failures, terminal penalty).
+``info["termination_reason"]`` names it. Truncation: ``max_episode_seconds`` (1200 s; the registered
+``TimeLimit`` uses the same cap).
+
+## Arguments
+
+``gym.make("kinetosis/BusBridge-v0", storm="1_year", wind=True, road_class=None, action_mode="speed",
+occupants=None, reward=None, scenario=None, record_signals=False, **overrides)``: ``storm`` is ``none``,
+``1_year``, ``2_year`` or a storm YAML path; ``occupants`` a list of ``OccupantConfig`` mappings;
+``reward`` a mapping of weights; ``scenario`` a scenario name/path to start from; any other
+``ScenarioConfig`` field may be overridden by keyword (a misspelled one is an error).
+``gym.make_vec("kinetosis/BusBridge-v0", num_envs=N)`` gives the native batched vector env.
+
+## Version History
+
+* v0: initial release.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+from kinetosis.envs.drive import OccupantConfig, ScenarioConfig
+from kinetosis.envs.drive_env import DriveEpisode, build_scenario, check_render_mode, make_vector_env
+
+DEFAULT_SCENARIO = ScenarioConfig()
+"""The bus defaults: ``bus_intercity`` with the diesel coach powertrain on ``bjornafjorden`` in the 1-year storm."""
+
+
+def bus_scenario(scenario: ScenarioConfig | str | None = None, *, storm: str | None = None,
+                 wind: bool | None = None, road_class: str | None = None, action_mode: str | None = None,
+                 occupants: list[OccupantConfig | dict] | None = None, reward: dict | None = None,
+                 **overrides: Any) -> ScenarioConfig:
+    """The scenario of a BusBridge env (see the module docstring for the arguments)."""
+    return build_scenario(scenario, DEFAULT_SCENARIO, storm=storm, wind=wind, road_class=road_class,
+                          action_mode=action_mode, occupants=occupants, reward=reward, **overrides)
+
+
+class BusBridgeEnv(gym.Env):
+    """Gymnasium env ``kinetosis/BusBridge-v0``; see the module docstring."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, scenario: ScenarioConfig | str | None = None, *, render_mode: str | None = None,
+                 record_signals: bool = False, **arguments: Any) -> None:
+        check_render_mode(render_mode)
+        self.render_mode = render_mode
+        self.episode = DriveEpisode(bus_scenario(scenario, **arguments), record_signals)
+        self.action_space = self.episode.action_space
+        self.observation_space = self.episode.observation_space
+
+    @property
+    def simulation(self):
+        """The underlying batched simulation (N = 1)."""
+        return self.episode.simulation
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start an episode (``seed`` restarts the episode-seed sequence)."""
+        super().reset(seed=seed)
+        return self.episode.reset(seed)
+
+    def step(self, action):
+        """One 0.1-s policy step."""
+        return self.episode.step(action)
+
+
+bus_bridge_vector_env = make_vector_env(DEFAULT_SCENARIO)
+"""``vector_entry_point`` of ``kinetosis/BusBridge-v0``: ``(num_envs, scenario=None, **overrides)``."""

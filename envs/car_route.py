@@ -1,0 +1,127 @@
+"""``kinetosis/CarRoute-v0``: a battery-electric car drives a route with occupants anywhere in the cabin.
+
+## Description
+
+A passenger car (``car_saloon`` by default, also ``car_suv``, ``car_pod`` and the CommonRoad sets;
+7-DOF ride on four corners, single-track handling with brush tyres and load transfer) with a
+battery-electric powertrain (motor torque/power limits, regenerative braking blended with the friction
+brakes, state of charge) drives any route of ``configs/routes/`` (``salter_provocation`` by default).
+Occupants sit on any seat, facing forward or rearward; their ISO 2631-1 weighted accelerations at seat,
+backrest and feet are metered at every 5 ms physics sample. The baseline driver model steers; the
+policy sets the speed and, by action mode, corrects the steering and chooses how much of each braking
+is done by the motor.
+
+## Action Space
+
+``Box(-1, 1, (A,), float32)``; A = 1 (``"speed"``), 2 (``"speed+steer"``) or 3 (``"speed+steer+regen"``, the default).
+
+| index | name | mapping |
+|---|---|---|
+| 0 | acceleration | target longitudinal acceleration: a ≥ 0 → a · accel_max (1.5 m/s²), a < 0 → a · decel_max (3 m/s²) |
+| 1 | steer_correction | added to the driver model's road-wheel angle: a · steer_correction_max (0.02 rad) |
+| 2 | regen_share | share of each braking done by the motor: (a + 1)/2 in [0, 1]; the powertrain ramps regen at most at its onset rate and caps it at its torque, power, adhesion and state-of-charge limits, friction brakes make up the rest |
+
+## Observation Space
+
+As ``kinetosis/BusBridge-v0`` (see ``kinetosis.envs.bus_bridge``): speed, accelerations, lane offset and
+heading error, yaw rate, the preview of curvature, speed limit and roughness, wind, MSDV and comfort so
+far, state of charge, distance to go and elapsed time, each scaled to order one. The energy terms also
+enter the reward.
+
+## Rewards
+
+As BusBridge: ``Σ w_i · term_i`` over progress, time, msdv (here Wf on seat x, y and z combined),
+comfort (ISO 2631-1 total value, 12 seated axes), lane, net energy (MJ; regeneration makes it
+negative), speed excess and terminal penalties; every term in ``info["reward_terms"]``.
+
+## Starting State
+
+On the lane centre at the route start at ``initial_speed_kmh`` (40 km/h, as Salter et al.'s provocation
+route starts), battery at its configured initial state of charge.
+
+## Episode End
+
+Termination at the route's end (success) or on lane departure, wheel lift-off, rollover or a physics
+blow-up (failures); truncation at ``max_episode_seconds`` (1200 s).
+
+## Arguments
+
+``gym.make("kinetosis/CarRoute-v0", vehicle="car_saloon", powertrain="ev_saloon", route="salter_provocation",
+action_mode="speed+steer+regen", occupants=None, reward=None, scenario=None, record_signals=False, **overrides)``;
+any ``ScenarioConfig`` field may be overridden by keyword (a misspelled one is an error).
+``gym.make_vec("kinetosis/CarRoute-v0", num_envs=N)`` gives the native batched vector env.
+
+## Version History
+
+* v0: initial release.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+from kinetosis.envs.drive import OccupantConfig, ScenarioConfig
+from kinetosis.envs.drive_env import DriveEpisode, build_scenario, check_render_mode, make_vector_env
+
+DEFAULT_SCENARIO = ScenarioConfig(
+    vehicle="car_saloon",
+    powertrain="ev_saloon",
+    aero="car",
+    route="salter_provocation",
+    storm="none",
+    wind=False,
+    deck_motion=False,
+    occupants=(
+        OccupantConfig(name="driver", seat=0),
+        OccupantConfig(name="front_passenger", seat=1),
+        OccupantConfig(name="rear_left", seat=2),
+        OccupantConfig(name="rear_right", seat=3),
+    ),
+    action_mode="speed+steer+regen",
+    initial_speed_kmh=40.0,
+    msdv_axes=("x", "y", "z"),
+    comfort_preset="iso_comfort",
+)
+"""The car defaults: the Jaguar-XE-like saloon with the I-PACE-like powertrain on ``salter_provocation``."""
+
+
+def car_scenario(scenario: ScenarioConfig | str | None = None, *, vehicle: str | None = None,
+                 powertrain: str | None = None, route: str | None = None, action_mode: str | None = None,
+                 occupants: list[OccupantConfig | dict] | None = None, reward: dict | None = None,
+                 **overrides: Any) -> ScenarioConfig:
+    """The scenario of a CarRoute env (see the module docstring for the arguments)."""
+    return build_scenario(scenario, DEFAULT_SCENARIO, vehicle=vehicle, powertrain=powertrain, route=route,
+                          action_mode=action_mode, occupants=occupants, reward=reward, **overrides)
+
+
+class CarRouteEnv(gym.Env):
+    """Gymnasium env ``kinetosis/CarRoute-v0``; see the module docstring."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, scenario: ScenarioConfig | str | None = None, *, render_mode: str | None = None,
+                 record_signals: bool = False, **arguments: Any) -> None:
+        check_render_mode(render_mode)
+        self.render_mode = render_mode
+        self.episode = DriveEpisode(car_scenario(scenario, **arguments), record_signals)
+        self.action_space = self.episode.action_space
+        self.observation_space = self.episode.observation_space
+
+    @property
+    def simulation(self):
+        """The underlying batched simulation (N = 1)."""
+        return self.episode.simulation
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start an episode (``seed`` restarts the episode-seed sequence)."""
+        super().reset(seed=seed)
+        return self.episode.reset(seed)
+
+    def step(self, action):
+        """One 0.1-s policy step."""
+        return self.episode.step(action)
+
+
+car_route_vector_env = make_vector_env(DEFAULT_SCENARIO)
+"""``vector_entry_point`` of ``kinetosis/CarRoute-v0``: ``(num_envs, scenario=None, **overrides)``."""

@@ -1,0 +1,644 @@
+"""The batched drive simulation behind every kinetosis environment.
+
+:class:`DriveSimulation` steps N vehicles at once through one policy step (DESIGN.md, "The flow of
+one step"):
+
+1. the policy's action becomes actuator commands (target acceleration, steering correction, regen
+   share); the baseline driver supplies the steering (and, for baselines, the speed);
+2. the powertrain turns the acceleration command into axle forces (held over the policy step);
+3. the excitation along each vehicle's predicted path over the ``n_substeps`` physics samples: road
+   profile under each wheel, bridge-deck motion at each axle, wind → aerodynamic loads;
+4. the chassis runs ``n_substeps`` exact-discretised physics steps in one compiled call;
+5. the route-frame pose (s, e_y, e_ψ) advances with the chassis velocities;
+6. occupant points turn the chassis motion into specific force and angular motion at every seat,
+   backrest and floor point; the ISO 2631-1 meters consume every physics sample;
+7. reward terms, termination and the observation.
+
+A single environment is the N = 1 case; the vector environments run the same code with N > 1.
+Every random draw of vehicle ``i`` comes from its own generators, seeded at its reset, so a vehicle's
+episode does not depend on the batch it runs in.
+
+Approximations (documented, deliberate):
+
+* the axle forces and the steering angle are held over the policy step (an ECU at 1/policy_dt Hz);
+* the excitation is evaluated along the path predicted from the speed at the start of the policy
+  step (position error ≤ ½ a Δt², about 1 cm at 2 m/s² and 0.1 s): the road is still a realisation
+  of the same random surface, only shifted by that much.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from kinetosis.envs.comfort.meters import ComfortMeter, MSDVMeter
+from kinetosis.envs.comfort.metrics import resolve_preset
+from kinetosis.envs.config import FrozenModel, load_yaml, resolve_config
+from kinetosis.envs.occupants.points import OccupantPoint, OccupantPoints, occupant_motion
+from kinetosis.envs.reward import RewardWeights, aggregate_occupants, compute_reward
+from kinetosis.envs.vehicles.driver import Driver, DriverParams
+from kinetosis.envs.vehicles.powertrain import STATE_INDEX as POWERTRAIN_STATE
+from kinetosis.envs.vehicles.powertrain import Powertrain, load_powertrain_params
+from kinetosis.envs.vehicles.protocol import ChassisInputs, ChassisOutputs, VehicleModel
+from kinetosis.envs.world.aero import aero_loads, interpolate_coefficients, load_aero
+from kinetosis.envs.world.bridge import DeckMotionGenerator, load_bridge
+from kinetosis.envs.world.road import RoadProfile, load_road_surfaces
+from kinetosis.envs.world.route import Route, RouteConfig, load_route
+from kinetosis.envs.world.storms import load_storm
+from kinetosis.envs.world.wind import WindModel
+from pydantic import Field, NonNegativeFloat, PositiveFloat, PositiveInt, model_validator
+
+ActionMode = Literal["speed", "speed+steer", "speed+steer+regen"]
+ACTION_NAMES: dict[str, tuple[str, ...]] = {
+    "speed": ("acceleration",),
+    "speed+steer": ("acceleration", "steer_correction"),
+    "speed+steer+regen": ("acceleration", "steer_correction", "regen_share"),
+}
+KMH = 1.0 / 3.6  # m/s per km/h
+GRAVITY = 9.81  # m/s², as the chassis models use
+
+TERMINATION_REASONS = ("", "route_end", "lane_departure", "wheel_lift_off", "rollover", "physics_blowup")
+"""Codes of ``info["termination_reason"]``; index 0 means the episode goes on."""
+_FAILURES = np.array([False, False, True, True, True, True])
+
+
+class OccupantConfig(FrozenModel):
+    """One occupant: where they sit and which way they face; three ISO measuring points follow from it.
+
+    The seat-pan point is ``position`` (or the vehicle's sprung seat ``seat``); the backrest and floor
+    (feet) points sit at the offsets below, expressed in the occupant's own frame (x forward).
+    """
+
+    name: str
+    seat: int | None = Field(None, description="index of the vehicle's seat (bus: 0 driver ... 3; car: 0 front left, "
+                             "1 front right, 2 rear left, 3 rear right); a sprung seat adds its heave")
+    position: tuple[float, float, float] | None = Field(
+        None, description="seat-pan point from the sprung CoG, body frame [m]; default: the sprung seat's base"
+    )
+    facing: Literal["forward", "rearward"] = "forward"
+    backrest_offset: tuple[float, float, float] = Field((-0.15, 0.0, 0.35), description="[m], occupant frame")
+    floor_offset: tuple[float, float, float] = Field((0.35, 0.0, -0.45), description="[m], occupant frame")
+
+    @model_validator(mode="after")
+    def _located(self) -> OccupantConfig:
+        if self.seat is None and self.position is None:
+            raise ValueError(f"occupant {self.name!r}: give a sprung seat index or a position")
+        return self
+
+
+class TerminationConfig(FrozenModel):
+    """When an episode ends early (a failure: the terminal penalty applies)."""
+
+    lane_margin: PositiveFloat = Field(1.5, description="|e_y| beyond which the vehicle has left its lane [m]")
+    rollover_roll: PositiveFloat = Field(0.15, description="sprung-body roll angle treated as rollover [rad]")
+    max_abs_state: PositiveFloat = Field(1e6, description="any |state| beyond this is a physics blow-up")
+
+
+class ScenarioConfig(FrozenModel):
+    """Everything that defines one environment's world, vehicle, occupants, actions and reward.
+
+    Names refer to shipped configs (``configs/vehicles``, ``powertrains``, ``aero``, ``routes``,
+    ``storms``) or are paths to YAML files of the same schema.
+    """
+
+    vehicle: str = "bus_intercity"
+    powertrain: str = "diesel_coach"
+    aero: str = "coach"
+    route: str = "bjornafjorden"
+    storm: str = "1_year"
+    road_class: str | None = Field(None, description="ISO 8608 class (A-H) or rough section for the whole route")
+    wind: bool = True
+    deck_motion: bool = True
+    road_seed_common: bool = Field(False, description="every vehicle of a batch drives the same road")
+    occupants: tuple[OccupantConfig, ...] = (
+        OccupantConfig(name="driver", seat=0),
+        OccupantConfig(name="passenger_front", seat=1),
+        OccupantConfig(name="passenger_middle", seat=2),
+        OccupantConfig(name="passenger_rear", seat=3),
+    )
+    action_mode: ActionMode = "speed"
+    policy_dt: PositiveFloat = Field(0.1, description="policy step [s]")
+    physics_dt: PositiveFloat = Field(0.005, description="physics step [s]; policy_dt must be a multiple")
+    initial_speed_kmh: NonNegativeFloat = 60.0
+    max_episode_seconds: PositiveFloat = 1200.0
+    accel_max: PositiveFloat = Field(1.5, description="action +1 → this target acceleration [m/s²]")
+    decel_max: PositiveFloat = Field(3.0, description="action −1 → minus this [m/s²]")
+    steer_correction_max: PositiveFloat = Field(0.02, description="action ±1 → ± this road-wheel angle [rad]")
+    preview_points: PositiveInt = Field(12, description="route preview points in the observation and driver")
+    preview_spacing: PositiveFloat = Field(25.0, description="distance between preview points [m]")
+    msdv_axes: tuple[Literal["x", "y", "z"], ...] = Field(("z",), description="seat axes of the MSDV term (Wf)")
+    comfort_preset: str = Field("bus_study", description="multiplying-factor preset of the comfort term")
+    driver: DriverParams | None = Field(None, description="driver gains; default: from the vehicle's wheelbase")
+    termination: TerminationConfig = TerminationConfig()
+    reward: RewardWeights = RewardWeights()
+
+    @model_validator(mode="after")
+    def _consistent(self) -> ScenarioConfig:
+        ratio = self.policy_dt / self.physics_dt
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+            raise ValueError(f"policy_dt ({self.policy_dt} s) must be a whole multiple of "
+                             f"physics_dt ({self.physics_dt} s)")
+        if self.physics_dt > 0.005 + 1e-12:
+            raise ValueError(f"physics_dt must be <= 0.005 s (the weightings need fs >= 200 Hz), got {self.physics_dt}")
+        if not self.msdv_axes or len(set(self.msdv_axes)) != len(self.msdv_axes):
+            raise ValueError(f"msdv_axes must be distinct axes among x, y, z, got {self.msdv_axes}")
+        resolve_preset(self.comfort_preset)
+        return self
+
+    @property
+    def n_substeps(self) -> int:
+        """Physics steps per policy step."""
+        return round(self.policy_dt / self.physics_dt)
+
+
+def load_scenario(name_or_path: str | Path) -> ScenarioConfig:
+    """A scenario from ``configs/scenarios/NAME.yaml`` or a YAML path (errors name file and field)."""
+    return load_yaml(resolve_config(name_or_path, "scenarios"), ScenarioConfig)
+
+
+def _load_route(name_or_path: str, road_class: str | None) -> Route:
+    """The scenario's route; ``road_class`` replaces every segment's surface."""
+    if road_class is None:
+        return load_route(name_or_path)
+    path = resolve_config(name_or_path, "routes")
+    config = load_yaml(path, RouteConfig)
+    segments = [segment.model_copy(update={"surface": road_class}) for segment in config.segments]
+    return Route(config.model_copy(update={"segments": segments}), where=f"{path} (road_class={road_class})")
+
+
+def load_vehicle(name_or_path: str | Path) -> VehicleModel:
+    """A vehicle model from a vehicle config: files named ``bus_*`` are buses, ``car_*`` cars."""
+    path = resolve_config(name_or_path, "vehicles")
+    if path.stem.startswith("bus"):
+        from kinetosis.envs.vehicles.bus import Bus
+
+        return Bus.from_config(path)
+    if path.stem.startswith("car"):
+        from kinetosis.envs.vehicles.car import CarModel
+
+        return CarModel.from_config(path)
+    raise ValueError(f"vehicle config {path}: the file name must start with 'bus' or 'car' (that picks the model)")
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """What one policy step gives every vehicle; arrays with a leading axis N."""
+
+    observation: np.ndarray
+    reward: np.ndarray
+    terminated: np.ndarray
+    truncated: np.ndarray
+    reason: np.ndarray
+    """Index into :data:`TERMINATION_REASONS` (0 while the episode goes on)."""
+    reward_terms: dict[str, np.ndarray]
+
+
+_SEAT_AXES = ("x", "y", "z")
+_ROTATION_AXES = ("roll", "pitch", "yaw")
+_SURFACES = ("seat", "backrest", "floor")
+
+
+class DriveSimulation:
+    """N vehicles of one scenario, stepped together (see the module docstring for the flow).
+
+    Parameters
+    ----------
+    config
+        The scenario.
+    n_vehicles
+        Batch size N.
+    """
+
+    def __init__(self, config: ScenarioConfig, n_vehicles: int = 1) -> None:
+        if n_vehicles < 1:
+            raise ValueError(f"n_vehicles must be >= 1, got {n_vehicles}")
+        self.config = config
+        self.n = int(n_vehicles)
+        self.dt = config.physics_dt
+        self.n_substeps = config.n_substeps
+        self.fs = 1.0 / config.physics_dt
+
+        self.vehicle = load_vehicle(config.vehicle)
+        self.route: Route = _load_route(config.route, config.road_class)
+        powertrain_params = load_powertrain_params(config.powertrain)
+        if config.action_mode == "speed+steer+regen":
+            if powertrain_params.regen is None:
+                raise ValueError(f"action_mode 'speed+steer+regen' needs a powertrain with regenerative braking; "
+                                 f"{config.powertrain} has none")
+            # the policy's regen share takes over the blending
+            regen = powertrain_params.regen.model_copy(update={"blending": "commanded"})
+            powertrain_params = powertrain_params.model_copy(update={"regen": regen})
+        self.powertrain = Powertrain(powertrain_params, self.vehicle.mass)
+        if self.powertrain.n_axles != self.vehicle.n_axles:
+            raise ValueError(f"powertrain {config.powertrain} has {self.powertrain.n_axles} axles, "
+                             f"vehicle {config.vehicle} {self.vehicle.n_axles}")
+        self.aero = load_aero(config.aero)
+        storm = load_storm(config.storm)
+        self.storm = storm
+        wheelbase = float(self.vehicle.axle_x[0] - self.vehicle.axle_x[-1])
+        driver_params = config.driver or DriverParams(wheelbase=wheelbase)
+        self.driver = Driver(driver_params, config.preview_spacing, config.preview_points)
+        self._preview_offsets = config.preview_spacing * np.arange(config.preview_points)
+
+        self.occupant_names = tuple(o.name for o in config.occupants)
+        self.points = OccupantPoints.from_configs(self._measuring_points(config.occupants))
+        self.n_occupants = len(config.occupants)
+        preset = resolve_preset(config.comfort_preset)
+        self.comfort_axes = tuple(preset)
+        self._comfort_index = self._axis_indices(self.comfort_axes)
+        self._msdv_index = self._axis_indices(tuple(f"seat_{axis}" for axis in config.msdv_axes))
+        self.msdv_meter = MSDVMeter(self.fs, (self.n, self.n_occupants, len(config.msdv_axes)))
+        self.comfort_meter = ComfortMeter(self.fs, (self.n, self.n_occupants), preset=config.comfort_preset)
+
+        self._bridge = None
+        if self.route.bridge_spans and config.deck_motion and storm.deck_motion is not None:
+            # one bridge per route (the shipped routes have at most one span)
+            span = self.route.bridge_spans[0]
+            self._bridge_span = span
+            self._bridge = load_bridge(span.name)
+        self.total_seconds_cap = config.max_episode_seconds
+        surfaces = load_road_surfaces()
+        reference = surfaces.reference_psd("A")
+        self._roughness_levels = np.array([math.log(surfaces.reference_psd(name) / reference, 4)
+                                           for name in self.route.surface_names])
+        self._allocate()
+
+    # ------------------------------------------------------------------ set-up
+    def _measuring_points(self, occupants) -> list[OccupantPoint]:
+        points = []
+        seats = self.vehicle.seat_positions
+        sprung_seats = getattr(self.vehicle, "n_seats", 0)  # vehicles with sprung seats say how many
+        for occupant in occupants:
+            if occupant.seat is not None and not 0 <= occupant.seat < len(seats):
+                raise ValueError(f"occupant {occupant.name!r}: seat {occupant.seat} out of range; "
+                                 f"{self.config.vehicle} has {len(seats)} seats (0..{len(seats) - 1})")
+            heave_seat = occupant.seat if occupant.seat is not None and occupant.seat < sprung_seats else None
+            base = np.array(occupant.position if occupant.position is not None else seats[occupant.seat])
+            flip = np.array([-1.0, -1.0, 1.0]) if occupant.facing == "rearward" else np.ones(3)
+            offsets = {"seat": np.zeros(3), "backrest": np.array(occupant.backrest_offset) * flip,
+                       "floor": np.array(occupant.floor_offset) * flip}
+            for surface in _SURFACES:
+                points.append(OccupantPoint(
+                    name=f"{occupant.name}.{surface}", position=tuple(base + offsets[surface]),
+                    facing=occupant.facing, surface=surface, seat=heave_seat if surface == "seat" else None,
+                ))
+        return points
+
+    def _axis_indices(self, axes: tuple[str, ...]) -> np.ndarray:
+        """(n_axes, 2) rows of (surface index, component) into the (P-per-occupant, 6) motion table."""
+        rows = []
+        for axis in axes:
+            surface, component = axis.split("_")
+            column = (_SEAT_AXES + _ROTATION_AXES).index(component)
+            rows.append((_SURFACES.index(surface), column))
+        return np.array(rows, dtype=np.int64)
+
+    def _allocate(self) -> None:
+        n = self.n
+        self.chassis_state = self.vehicle.initial_state(n, self.config.initial_speed_kmh * KMH)
+        self.powertrain_state = self.powertrain.initial_state(n)
+        self.driver_state = self.driver.initial_state(n)
+        self.frame = np.zeros((n, 3))  # s, e_y, e_psi
+        self.time = np.zeros(n)
+        self.steps = np.zeros(n, dtype=np.int64)
+        self.last_outputs: ChassisOutputs | None = None
+        self.last_occupant_table: np.ndarray | None = None
+        self.last_accel = np.zeros((n, 2))
+        self.axle_force = np.zeros((n, self.vehicle.n_axles))
+        self.wind_observation = (np.zeros(n), np.zeros(n))
+        self.road = RoadProfile(self.route, n, float(self.vehicle.track_width[0]), seed=list(range(n)),
+                                common_profile=self.config.road_seed_common)
+        wind_rng = np.random.default_rng(0)
+        self.wind = WindModel(self.storm, n, self.dt, wind_rng) if self.config.wind else None
+        self.deck = (DeckMotionGenerator(self._bridge, self.storm, n, self.dt, np.random.default_rng(0))
+                     if self._bridge is not None else None)
+
+    # ------------------------------------------------------------------ reset
+    def reset(self, mask: np.ndarray, seeds: list) -> np.ndarray:
+        """Start new episodes for the vehicles where ``mask`` is True; returns the observation (N, D).
+
+        ``seeds`` holds one ``numpy.random.SeedSequence`` per True entry, in order: it seeds that
+        vehicle's road, wind and deck motion.
+        """
+        mask = np.asarray(mask, dtype=bool)
+        n_reset = int(mask.sum())
+        if len(seeds) != n_reset:
+            raise ValueError(f"reset: {n_reset} vehicles to reset but {len(seeds)} seeds")
+        if n_reset:
+            children = [seed.spawn(3) for seed in seeds]
+            speed = self.config.initial_speed_kmh * KMH
+            fresh = self.vehicle.initial_state(self.n, speed)
+            self.chassis_state[mask] = fresh[mask]
+            self.powertrain_state = self.powertrain.reset(self.powertrain_state, mask)
+            self.driver_state = self.driver.reset(self.driver_state, mask)
+            self.frame[mask] = 0.0
+            self.time[mask] = 0.0
+            self.steps[mask] = 0
+            self.last_accel[mask] = 0.0
+            self.axle_force[mask] = 0.0
+            self.wind_observation[0][mask] = 0.0
+            self.wind_observation[1][mask] = 0.0
+            self.road.reset(mask, [child[0] for child in children])
+            self.msdv_meter.reset(mask)
+            self.comfort_meter.reset(mask)
+            if self.wind is not None:
+                self.wind.reset(mask)
+            if self.deck is not None:
+                self.deck.reset(mask)
+        return self.observation()
+
+    # ------------------------------------------------------------------ step
+    def step(self, action: np.ndarray) -> StepResult:
+        """Advance every vehicle by one policy step under ``action`` (N, n_actions) in [−1, 1]."""
+        config = self.config
+        n = self.n
+        action = np.asarray(action, dtype=np.float64).reshape(n, -1)
+        names = ACTION_NAMES[config.action_mode]
+        if action.shape[1] != len(names) or not np.all(np.isfinite(action)):
+            raise ValueError(f"action must be finite with shape (N, {len(names)}) for mode {config.action_mode!r} "
+                             f"({', '.join(names)}), got {action.shape}")
+        action = np.clip(action, -1.0, 1.0)
+        state = self.chassis_state
+        speed = state[:, self.speed_column]
+        s, e_y, e_psi = self.frame.T
+
+        here = self.route.query(s)
+        ahead = self.route.query(s[:, None] + self._preview_offsets)
+        steer = self.driver.steer(e_y, e_psi, speed, ahead.curvature)
+        if "steer_correction" in names:
+            steer = steer + config.steer_correction_max * action[:, names.index("steer_correction")]
+        accel_command = np.where(action[:, 0] >= 0, config.accel_max, config.decel_max) * action[:, 0]
+        regen_share = (0.5 * (action[:, names.index("regen_share")] + 1.0)
+                       if "regen_share" in names else None)
+        s_before = s.copy()
+        energy_before = self.net_energy()
+        result = self._advance(accel_command, steer, regen_share, here)
+        self.steps += 1
+        self.time += config.policy_dt
+
+        # ---- reward terms
+        frame = self.frame
+        progress = (frame[:, 0] - s_before) / 1000.0
+        energy = (self.net_energy() - energy_before) / 1e6
+        msdv_occupant = result["msdv_increment"].sum(axis=-1)
+        terms = {
+            "progress": progress,
+            "time": np.full(n, config.policy_dt),
+            "msdv": aggregate_occupants(msdv_occupant, config.reward.occupant_rule),
+            "comfort": aggregate_occupants(result["comfort_increment"], config.reward.occupant_rule),
+            "lane": result["lane"],
+            "energy": energy,
+            "speed_excess": result["speed_excess"],
+            "terminal": np.zeros(n),
+        }
+        reason = self._termination(result)
+        terms["terminal"] = _FAILURES[reason].astype(np.float64)
+        reward, terms = compute_reward(terms, config.reward)
+        terminated = reason > 0
+        truncated = ~terminated & (self.time >= self.total_seconds_cap - 1e-9)
+        return StepResult(self.observation(), reward, terminated, truncated, reason, terms)
+
+    @property
+    def speed_column(self) -> int:
+        """Column of v_x in the chassis state (v_y and the yaw rate follow it)."""
+        return self.vehicle.state_names.index("v_x")
+
+    def net_energy(self) -> np.ndarray:
+        """Net energy drawn from the battery or tank since the reset, (N,) [J]; regeneration lowers it."""
+        ps = self.powertrain_state
+        # net energy drawn from the store: battery discharge (−Δ battery) plus fuel
+        return ps[:, POWERTRAIN_STATE["fuel_energy"]] - ps[:, POWERTRAIN_STATE["battery_energy_change"]]
+
+    def _advance(self, accel_command, steer, regen_share, here) -> dict[str, np.ndarray]:
+        config, vehicle = self.config, self.vehicle
+        n, k, dt = self.n, self.n_substeps, self.dt
+        state = self.chassis_state
+        speed = state[:, self.speed_column]
+
+        # ---- powertrain at the policy rate: F = m a + resistances (drag, rolling, grade)
+        lon = self._resistance(speed, here.grade)
+        force = self.powertrain.force_for_acceleration(accel_command, lon)
+        loads = self._driven_axle_load()
+        self.powertrain_state, pt = self.powertrain.substep(
+            self.powertrain_state, force, speed, loads, config.policy_dt, regen_share=regen_share
+        )
+        axle_force = pt.axle_force_x
+
+        # ---- predicted path over the substeps
+        times = dt * np.arange(1, k + 1)
+        s_path = self.frame[:, :1] + speed[:, None] * times  # (N, k)
+        axle_s = s_path[:, :, None] + vehicle.axle_x  # (N, k, n_axles)
+        elevation = self.road.elevation(axle_s)
+        wheels = self._wheel_inputs(elevation, speed)
+        road_z, road_zdot = wheels
+        ground_vy = np.zeros((n, k))
+        if self.deck is not None:
+            deck_z, deck_zdot, ground_vy = self._deck_inputs(axle_s, speed)
+            road_z = road_z + deck_z
+            road_zdot = road_zdot + deck_zdot
+        aero = np.zeros((n, k, 6))
+        wind_speed = np.zeros(n)
+        wind_angle = np.zeros(n)
+        if self.wind is not None:
+            heading = self.route.query(s_path).heading + self.frame[:, 2:3]
+            sample = self.wind.sample(heading, speed, k, lateral_velocity=state[:, self.speed_column + 1:
+                                                                               self.speed_column + 2])
+            coefficients = interpolate_coefficients(self.aero, sample.yaw_angle)
+            aero = self._aero_loads(coefficients, sample.relative_speed, speed)
+            wind_speed, wind_angle = sample.wind_speed[:, -1], sample.wind_angle[:, -1]
+        self.wind_observation = (wind_speed, wind_angle)
+        path = self.route.query(s_path)
+        inputs = ChassisInputs(
+            steer=np.repeat(steer[:, None], k, axis=1),
+            axle_force_x=np.repeat(axle_force[:, None, :], k, axis=1),
+            road_z=road_z, road_zdot=road_zdot, ground_vy=ground_vy, aero=aero,
+            grade=path.grade,
+        )
+        self.chassis_state, outputs = vehicle.substeps(state, inputs, dt, k)
+        self.last_outputs = outputs
+        self.axle_force = axle_force
+
+        # ---- route frame over the substeps (explicit Euler per sample, vectorised with cumulative sums)
+        s0, e_y0, e_psi0 = self.frame.T
+        v_x, v_y, yaw_rate = outputs.speed, outputs.lateral_velocity, outputs.yaw_rate
+        factor = 1.0 - path.curvature * e_y0[:, None]
+        s_rate = (v_x * np.cos(e_psi0)[:, None] - v_y * np.sin(e_psi0)[:, None]) / factor
+        e_psi = e_psi0[:, None] + dt * np.cumsum(yaw_rate - path.curvature * s_rate, axis=1)
+        e_y = e_y0[:, None] + dt * np.cumsum(v_x * np.sin(e_psi) + v_y * np.cos(e_psi), axis=1)
+        self.frame = np.stack([s0 + dt * s_rate.sum(axis=1), e_y[:, -1], e_psi[:, -1]], axis=1)
+        self.last_accel = outputs.accel_cog[:, -1, :2].copy()
+
+        # ---- occupants and meters
+        motion = occupant_motion(outputs, self.points)
+        per_occupant = self._occupant_table(motion)  # (N, M, 3 surfaces, 6, k)
+        msdv_chunk = per_occupant[:, :, self._msdv_index[:, 0], self._msdv_index[:, 1], :]
+        comfort_chunk = per_occupant[:, :, self._comfort_index[:, 0], self._comfort_index[:, 1], :]
+        msdv_increment = self.msdv_meter.update(msdv_chunk)
+        comfort = self.comfort_meter.update(comfort_chunk)
+        self.last_occupant_table = per_occupant
+
+        limit = path.speed_limit
+        excess = np.maximum(v_x - limit, 0.0)
+        return {
+            "msdv_increment": msdv_increment,
+            "comfort_increment": comfort.dose_increment,
+            "lane": dt * np.sum(e_y**2, axis=1),
+            "speed_excess": dt * np.sum(excess**2, axis=1),
+            "outputs": outputs,
+        }
+
+    def _resistance(self, speed: np.ndarray, grade: np.ndarray) -> np.ndarray:
+        """Still-air drag, rolling resistance and grade force at the current speed [N] (positive retards)."""
+        drag_area, rolling = self.vehicle.resistance_parameters
+        weight = self.vehicle.mass * GRAVITY
+        return (drag_area * speed * np.abs(speed) + rolling * weight * (speed > 0.0)
+                + weight * grade / np.sqrt(1.0 + grade**2))
+
+    def _driven_axle_load(self) -> np.ndarray:
+        shares = np.asarray(self.powertrain.params.drive.axle_share)
+        outputs = self.last_outputs
+        if outputs is None:
+            static = getattr(self.vehicle, "static_wheel_loads", None)
+            loads = np.broadcast_to(static, (self.n, self.vehicle.n_wheels))
+        else:
+            loads = outputs.wheel_loads[:, -1]
+        per_axle = loads.reshape(self.n, self.vehicle.n_axles, -1).sum(axis=2)
+        return (per_axle * (shares > 0)).sum(axis=1)
+
+    def _wheel_inputs(self, elevation, speed) -> tuple[np.ndarray, np.ndarray]:
+        """Road z and ż under each wheel (N, k, n_wheels) in wheel order FL, FR, RL, RR."""
+        z = np.stack([elevation.z_left, elevation.z_right], axis=-1)  # (N, k, n_axles, 2)
+        slope = np.stack([elevation.slope_left, elevation.slope_right], axis=-1)
+        n, k = speed.shape[0], z.shape[1]
+        return z.reshape(n, k, -1), (speed[:, None, None, None] * slope).reshape(n, k, -1)
+
+    def _deck_inputs(self, axle_s, speed):
+        span = self._bridge_span
+        position = axle_s - span.start
+        on = (position >= 0) & (position <= span.length)
+        deck = self.deck.step(np.where(on, position, -1.0), along_deck_speed=speed)
+        half_track = 0.5 * self.vehicle.track_width  # (n_axles,)
+        lateral, vertical, roll = (deck.displacement[..., i] for i in range(3))
+        lateral_v, vertical_v, roll_v = (deck.velocity[..., i] for i in range(3))
+        side = np.array([1.0, -1.0])  # left wheel rises with positive roll
+        z = vertical[..., None] + roll[..., None] * half_track[:, None] * side
+        zdot = vertical_v[..., None] + roll_v[..., None] * half_track[:, None] * side
+        n, k = speed.shape[0], axle_s.shape[1]
+        # deck sway: its lateral velocity, in the vehicle frame (route-normal ≈ vehicle y), at the axles' mean
+        return z.reshape(n, k, -1), zdot.reshape(n, k, -1), lateral_v.mean(axis=-1)
+
+    def _aero_loads(self, coefficients, relative_speed, speed) -> np.ndarray:
+        vehicle = self.vehicle
+        geometry = vehicle.aero_geometry
+        loads = aero_loads(coefficients, relative_speed, self.storm.wind.air_density, *geometry)
+        # the chassis applies still-air drag itself: pass only the wind's load beyond it (protocol.ChassisInputs)
+        drag_area = vehicle.resistance_parameters[0]
+        loads[..., 0] = -loads[..., 0] + drag_area * speed[:, None] ** 2
+        return loads
+
+    def _occupant_table(self, motion) -> np.ndarray:
+        """Occupant signals as (N, M, 3 surfaces, 6 components, k): specific force x, y, z then rotations.
+
+        Translational components are the dynamic specific force (static 1 g removed, tilt kept); rotational
+        ones the angular acceleration (the We weighting acts on rad/s²).
+        """
+        force = motion.dynamic_specific_force  # (N, k, P, 3)
+        rotation = motion.angular_acceleration
+        table = np.concatenate([force, rotation], axis=-1)  # (N, k, P, 6)
+        n, k = table.shape[:2]
+        table = table.reshape(n, k, self.n_occupants, len(_SURFACES), 6)
+        return np.moveaxis(table, 1, -1)
+
+    def _termination(self, result) -> np.ndarray:
+        config = self.config.termination
+        outputs = result["outputs"]
+        reason = np.zeros(self.n, dtype=np.int64)
+        blowup = ~np.all(np.isfinite(self.chassis_state), axis=1) | np.any(
+            np.abs(self.chassis_state) > config.max_abs_state, axis=1)
+        reason[self.frame[:, 0] >= self.route.length - 1e-6] = TERMINATION_REASONS.index("route_end")
+        reason[np.abs(self.frame[:, 1]) > config.lane_margin] = TERMINATION_REASONS.index("lane_departure")
+        reason[np.any(outputs.wheel_loads <= 0.0, axis=(1, 2))] = TERMINATION_REASONS.index("wheel_lift_off")
+        reason[np.any(np.abs(outputs.roll) > config.rollover_roll, axis=1)] = TERMINATION_REASONS.index("rollover")
+        reason[blowup] = TERMINATION_REASONS.index("physics_blowup")
+        if blowup.any():  # keep the arrays finite for the observation; the episode ends here
+            self.chassis_state[blowup] = 0.0
+        return reason
+
+    # ------------------------------------------------------------------ observation
+    def observation_layout(self) -> tuple[ObservationField, ...]:
+        """The observation's fields in order: name, width, scale (observation = raw / scale) and unit."""
+        k = self.config.preview_points
+        return (
+            ObservationField("speed", 1, 30.0, "m/s", "forward speed v_x"),
+            ObservationField("accel_x", 1, 3.0, "m/s²", "longitudinal acceleration of the CoG (last sample)"),
+            ObservationField("accel_y", 1, 3.0, "m/s²", "lateral acceleration of the CoG (last sample)"),
+            ObservationField("lateral_offset", 1, 1.0, "m", "e_y, left of the lane centre positive"),
+            ObservationField("heading_error", 1, 0.1, "rad", "e_ψ, vehicle heading minus route heading"),
+            ObservationField("yaw_rate", 1, 0.2, "rad/s", "ω_z"),
+            ObservationField("preview_curvature", k, 0.005, "1/m", "route curvature at 0, Δ, 2Δ, ... ahead"),
+            ObservationField("preview_speed_limit", k, 30.0, "m/s", "speed limit at the preview points"),
+            ObservationField("preview_roughness", k, 7.0, "-", "log4(G_d(n0)/G_d,A(n0)): 0 class A ... 7 class H"),
+            ObservationField("wind_speed", 1, 30.0, "m/s", "wind speed at the vehicle (0 without wind)"),
+            ObservationField("wind_direction", 2, 1.0, "-", "sin, cos of the wind angle relative to the heading"),
+            ObservationField("msdv", 1, 10.0, "m/s^1.5", "MSDV so far, worst occupant, msdv_axes combined"),
+            ObservationField("comfort_rms", 1, 1.0, "m/s²", "running total value a_v (τ = 1 s), worst occupant"),
+            ObservationField("state_of_charge", 1, 1.0, "-", "battery state of charge (1 for a diesel)"),
+            ObservationField("distance_to_go", 1, self.route.length, "m", "route length minus s"),
+            ObservationField("elapsed_time", 1, self.config.max_episode_seconds, "s", "time since the reset"),
+        )
+
+    def observation_values(self) -> dict[str, np.ndarray]:
+        """The unscaled observation fields, each (N, width), in physical units."""
+        state = self.chassis_state
+        speed = state[:, self.speed_column]
+        s, e_y, e_psi = self.frame.T
+        ahead = self.route.query(s[:, None] + self._preview_offsets)
+        wind_speed, wind_angle = self.wind_observation
+        return {
+            "speed": speed,
+            "accel_x": self.last_accel[:, 0],
+            "accel_y": self.last_accel[:, 1],
+            "lateral_offset": e_y,
+            "heading_error": e_psi,
+            "yaw_rate": state[:, self.speed_column + 2],
+            "preview_curvature": ahead.curvature,
+            "preview_speed_limit": ahead.speed_limit,
+            "preview_roughness": self._roughness_levels[ahead.surface_index],
+            "wind_speed": wind_speed,
+            "wind_direction": np.stack([np.sin(wind_angle), np.cos(wind_angle)], axis=1),
+            "msdv": np.sqrt(self.msdv_meter.msdv_squared.sum(axis=-1)).max(axis=-1),
+            "comfort_rms": np.sqrt(self.comfort_meter.total_mean_square).max(axis=-1),
+            "state_of_charge": self.powertrain_state[:, POWERTRAIN_STATE["soc"]],
+            "distance_to_go": self.route.length - s,
+            "elapsed_time": self.time,
+        }
+
+    def observation(self) -> np.ndarray:
+        """The (N, D) float32 observation: every field of :meth:`observation_layout` divided by its scale."""
+        values = self.observation_values()
+        columns = [np.asarray(values[f.name], dtype=np.float64).reshape(self.n, f.width) / f.scale
+                   for f in self.observation_layout()]
+        return np.concatenate(columns, axis=1).astype(np.float32)
+
+
+@dataclass(frozen=True)
+class ObservationField:
+    """One field of the observation vector."""
+
+    name: str
+    width: int
+    scale: float
+    unit: str
+    description: str
+
+
+def observation_slices(layout: tuple[ObservationField, ...]) -> dict[str, slice]:
+    """Column slice of each field in the flat observation vector."""
+    slices, start = {}, 0
+    for field in layout:
+        slices[field.name] = slice(start, start + field.width)
+        start += field.width
+    return slices

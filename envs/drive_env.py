@@ -1,0 +1,254 @@
+"""Gymnasium and stable-baselines3 faces of :class:`~kinetosis.envs.drive.DriveSimulation`.
+
+* :class:`DriveEpisode` is the single-environment logic (N = 1) that ``BusBridgeEnv`` and
+  ``CarRouteEnv`` delegate to (composition: the env classes stay one level below ``gymnasium.Env``).
+* :class:`DriveVectorEnv` is the native ``gymnasium.vector.VectorEnv``: N vehicles in one batch,
+  autoreset in Gymnasium 1.x's default next-step mode.
+* :class:`DriveSB3VecEnv` adapts the same batch to stable-baselines3's ``VecEnv`` (same-step reset,
+  ``terminal_observation`` in the infos), so SB3 trains at the batched speed.
+
+Seeding: environment ``i`` of a vector env seeded with ``seed`` behaves like a single env seeded with
+``seed + i`` (Gymnasium's convention). Each env keeps a root ``SeedSequence``; every episode draws the
+next child of it, so successive episodes differ yet repeat exactly for the same seed.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+from kinetosis.envs.config import ConfigError, validate_mapping
+from kinetosis.envs.drive import ACTION_NAMES, TERMINATION_REASONS, DriveSimulation, ScenarioConfig, load_scenario
+from kinetosis.envs.vehicles.powertrain import STATE_INDEX as POWERTRAIN_STATE
+
+
+def build_scenario(base: ScenarioConfig | str | None, default: ScenarioConfig, **overrides: Any) -> ScenarioConfig:
+    """A scenario from ``base`` (a config, a scenario name/path, or None for ``default``) with field overrides.
+
+    Overrides are validated like a YAML file: a misspelled field name or a bad value raises
+    :class:`~kinetosis.envs.config.ConfigError` naming it.
+    """
+    if base is None:
+        scenario = default
+    elif isinstance(base, ScenarioConfig):
+        scenario = base
+    else:
+        scenario = load_scenario(base)
+    given = {key: value for key, value in overrides.items() if value is not None}
+    if not given:
+        return scenario
+    return validate_mapping(ScenarioConfig, {**scenario.model_dump(), **given}, "scenario overrides")
+
+
+def action_space(config: ScenarioConfig) -> gym.spaces.Box:
+    """Box [−1, 1]^A; see the env docstrings for what each component commands."""
+    n = len(ACTION_NAMES[config.action_mode])
+    return gym.spaces.Box(-1.0, 1.0, shape=(n,), dtype=np.float32)
+
+
+def observation_space(simulation: DriveSimulation) -> gym.spaces.Box:
+    """Unbounded float32 box of the simulation's observation width."""
+    width = sum(field.width for field in simulation.observation_layout())
+    return gym.spaces.Box(-np.inf, np.inf, shape=(width,), dtype=np.float32)
+
+
+def batch_info(simulation: DriveSimulation, reason: np.ndarray | None, terms: dict[str, np.ndarray] | None,
+               record_signals: bool) -> dict[str, Any]:
+    """Per-vehicle info as arrays with a leading axis N (physical units; see the env docstrings)."""
+    n = simulation.n
+    pt = simulation.powertrain_state
+    info: dict[str, Any] = {
+        "position": simulation.frame[:, 0].copy(),
+        "speed": simulation.chassis_state[:, simulation.speed_column].copy(),
+        "lateral_offset": simulation.frame[:, 1].copy(),
+        "msdv": np.sqrt(simulation.msdv_meter.msdv_squared.sum(axis=-1)),
+        "comfort_rms": np.sqrt(simulation.comfort_meter.total_mean_square),
+        "energy": {
+            "traction": pt[:, POWERTRAIN_STATE["traction_energy"]].copy(),
+            "regenerated": pt[:, POWERTRAIN_STATE["regen_battery_energy"]].copy(),
+            "friction": pt[:, POWERTRAIN_STATE["friction_energy"]].copy(),
+            "net": simulation.net_energy(),
+        },
+        "termination_reason": np.array([TERMINATION_REASONS[i] for i in (reason if reason is not None
+                                                                           else np.zeros(n, dtype=int))],
+                                       dtype=object),
+    }
+    if terms is not None:
+        info["reward_terms"] = {name: value.copy() for name, value in terms.items()}
+    if record_signals and simulation.last_occupant_table is not None:
+        info["occupant_signals"] = simulation.last_occupant_table.copy()
+    return info
+
+
+def _row(info: dict[str, Any], i: int) -> dict[str, Any]:
+    """Vehicle ``i``'s entries of a batched info dict (scalars as Python floats/str)."""
+    row = {}
+    for key, value in info.items():
+        if isinstance(value, dict):
+            row[key] = _row(value, i)
+        else:
+            item = value[i]
+            row[key] = item.item() if isinstance(item, np.generic) else item
+    return row
+
+
+class DriveEpisode:
+    """One environment's episode logic on a batch of one (the body of ``BusBridgeEnv`` and ``CarRouteEnv``).
+
+    Parameters
+    ----------
+    config
+        The scenario.
+    record_signals
+        Put the per-sample occupant signals of each step in ``info["occupant_signals"]`` (array
+        (M occupants, 3 surfaces seat/backrest/floor, 6 components x, y, z, roll, pitch, yaw, k samples);
+        translations are dynamic specific force [m/s²], rotations angular acceleration [rad/s²]).
+    """
+
+    def __init__(self, config: ScenarioConfig, record_signals: bool = False) -> None:
+        self.config = config
+        self.simulation = DriveSimulation(config, 1)
+        self.record_signals = record_signals
+        self.action_space = action_space(config)
+        self.observation_space = observation_space(self.simulation)
+        self._root = np.random.SeedSequence()
+
+    def reset(self, seed: int | None) -> tuple[np.ndarray, dict[str, Any]]:
+        """A new episode; ``seed`` restarts the sequence of episode seeds."""
+        if seed is not None:
+            self._root = np.random.SeedSequence(seed)
+        observation = self.simulation.reset(np.ones(1, dtype=bool), self._root.spawn(1))
+        return observation[0], _row(batch_info(self.simulation, None, None, False), 0)
+
+    def step(self, action) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """One policy step of the single vehicle."""
+        action = np.asarray(action, dtype=np.float64)
+        if action.shape != self.action_space.shape:
+            raise ValueError(f"action must have shape {self.action_space.shape} for action mode "
+                             f"{self.config.action_mode!r} ({', '.join(ACTION_NAMES[self.config.action_mode])}), "
+                             f"got {action.shape}")
+        result = self.simulation.step(action[None, :])
+        info = _row(batch_info(self.simulation, result.reason, result.reward_terms, self.record_signals), 0)
+        return (result.observation[0], float(result.reward[0]), bool(result.terminated[0]),
+                bool(result.truncated[0]), info)
+
+
+class DriveVectorEnv(VectorEnv):
+    """N independent episodes of one scenario stepped as one batch (Gymnasium 1.x ``VectorEnv``).
+
+    Autoreset follows Gymnasium's default next-step mode: after sub-environment ``i`` ends, the next
+    ``step`` resets it (its action is ignored) and returns its first observation with reward 0 and
+    ``terminated = truncated = False``. Infos are dicts of arrays with ``_key`` masks.
+
+    Parameters
+    ----------
+    config
+        The scenario every sub-environment runs.
+    num_envs
+        N.
+    record_signals
+        As for :class:`DriveEpisode`.
+    """
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(self, config: ScenarioConfig, num_envs: int, record_signals: bool = False) -> None:
+        if int(num_envs) < 1:
+            raise ValueError(f"num_envs must be >= 1, got {num_envs}")
+        self.config = config
+        self.num_envs = int(num_envs)
+        self.simulation = DriveSimulation(config, self.num_envs)
+        self.record_signals = record_signals
+        self.single_action_space = action_space(config)
+        self.single_observation_space = observation_space(self.simulation)
+        self.action_space = gym.vector.utils.batch_space(self.single_action_space, self.num_envs)
+        self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, self.num_envs)
+        self._roots = [np.random.SeedSequence() for _ in range(self.num_envs)]
+        self._needs_reset = np.zeros(self.num_envs, dtype=bool)
+
+    def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None):
+        """Reset every sub-environment; ``seed`` (int: env i gets seed + i, or one seed per env) restarts them."""
+        seeds = self._seed_list(seed)
+        for i, value in enumerate(seeds):
+            if value is not None:
+                self._roots[i] = np.random.SeedSequence(value)
+        everyone = np.ones(self.num_envs, dtype=bool)
+        observation = self.simulation.reset(everyone, [root.spawn(1)[0] for root in self._roots])
+        self._needs_reset[:] = False
+        return observation, self._masked(batch_info(self.simulation, None, None, False))
+
+    def step(self, actions):
+        """Step every sub-environment; those that ended on the previous step are reset instead."""
+        actions = np.asarray(actions, dtype=np.float64)
+        if actions.shape != self.action_space.shape:
+            raise ValueError(f"actions must have shape {self.action_space.shape}, got {actions.shape}")
+        result = self.simulation.step(actions)
+        reward, terminated, truncated = result.reward.copy(), result.terminated.copy(), result.truncated.copy()
+        info = batch_info(self.simulation, result.reason, result.reward_terms, self.record_signals)
+        observation = result.observation
+        restarting = self._needs_reset
+        if restarting.any():
+            fresh = self.simulation.reset(restarting, [self._roots[i].spawn(1)[0] for i in np.flatnonzero(restarting)])
+            observation = np.where(restarting[:, None], fresh, observation)
+            reward[restarting] = 0.0
+            terminated[restarting] = False
+            truncated[restarting] = False
+            info = self._merge_reset_info(info, restarting)
+        self._needs_reset = terminated | truncated
+        return observation, reward, terminated, truncated, self._masked(info)
+
+    def _merge_reset_info(self, info: dict[str, Any], restarting: np.ndarray) -> dict[str, Any]:
+        """Infos of restarted envs describe their fresh episode (as a single env's reset info would)."""
+        fresh = batch_info(self.simulation, None, None, False)
+        merged = {}
+        for key, value in info.items():
+            if key in fresh and isinstance(value, dict):
+                merged[key] = {k: np.where(restarting, fresh[key][k], v) for k, v in value.items()}
+            elif key in fresh:
+                mask = restarting.reshape((-1,) + (1,) * (np.ndim(value) - 1))
+                merged[key] = np.where(mask, fresh[key], value)
+            elif isinstance(value, dict):  # reward terms: zero for a reset step
+                merged[key] = {k: np.where(restarting, 0.0, v) for k, v in value.items()}
+            else:
+                merged[key] = value
+        return merged
+
+    def _seed_list(self, seed) -> list[int | None]:
+        if seed is None:
+            return [None] * self.num_envs
+        if isinstance(seed, (int, np.integer)):
+            return [int(seed) + i for i in range(self.num_envs)]
+        seeds = list(seed)
+        if len(seeds) != self.num_envs:
+            raise ValueError(f"seed must be an int or a list of {self.num_envs} seeds, got {len(seeds)}")
+        return seeds
+
+    def _masked(self, info: dict[str, Any]) -> dict[str, Any]:
+        """Add Gymnasium's ``_key`` masks (every env has every key)."""
+        out: dict[str, Any] = {}
+        for key, value in info.items():
+            out[key] = self._masked(value) if isinstance(value, dict) else value
+            out[f"_{key}"] = np.ones(self.num_envs, dtype=bool)
+        return out
+
+
+def make_vector_env(default: ScenarioConfig):
+    """A ``vector_entry_point`` for ``gym.make_vec``: ``(num_envs, scenario=None, record_signals=False, ...)``."""
+
+    def vector_entry_point(num_envs: int = 1, scenario: ScenarioConfig | str | None = None,
+                           record_signals: bool = False, max_episode_steps: int | None = None,
+                           **overrides: Any) -> DriveVectorEnv:
+        config = build_scenario(scenario, default, **overrides)
+        if max_episode_steps is not None:  # the registered TimeLimit, applied by the batch itself
+            config = build_scenario(config, default, max_episode_seconds=max_episode_steps * config.policy_dt)
+        return DriveVectorEnv(config, num_envs, record_signals)
+
+    return vector_entry_point
+
+
+def check_render_mode(render_mode: str | None) -> None:
+    """The envs render nothing themselves (reports and plots come from ``kinetosis evaluate``)."""
+    if render_mode is not None:
+        raise ConfigError(f"render_mode {render_mode!r}: kinetosis envs have no render modes (use None)")
