@@ -23,12 +23,15 @@ towards decreasing s sees lateral and roll with the opposite sign in its own fra
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Annotated
 
+import numba
 import numpy as np
 import scipy.linalg
 from kinetosis.envs.config import FrozenModel, load_yaml, resolve_config, tagged
+from kinetosis.envs.world.noise import SeedLike, VehicleNormals, as_generator, masked_indices, vehicle_generators
 from kinetosis.envs.world.storms import Storm
 from pydantic import Field, PositiveFloat, PositiveInt, model_validator
 
@@ -283,6 +286,11 @@ class DeckMotion:
 class DeckMotionGenerator:
     """Online, batched deck-motion synthesis for N vehicles, each with its own storm realisation.
 
+    Each realisation draws from its own normal stream (:class:`~kinetosis.envs.world.noise.VehicleNormals`)
+    and every step is computed element by element (numba kernels over the realisations and vehicles, the
+    time loop inside; :func:`advance_modes_numpy` and :func:`synthesise_numpy` are the numpy references), so
+    vehicle i's motion is bit-identical for any N and whatever the other vehicles' resets.
+
     Parameters
     ----------
     bridge : BridgeConfig
@@ -293,11 +301,15 @@ class DeckMotionGenerator:
         N, the batch size.
     dt : float
         Physics sample interval Δt, s.
-    rng : numpy.random.Generator
-        Source of every random draw (same seed → same motion to the bit).
+    seed : int, SeedSequence, Generator, None, or a sequence of those
+        Per-vehicle streams: entry i of a sequence of N, else child i spawned from the one seed or Generator
+        (:func:`~kinetosis.envs.world.noise.vehicle_generators`). With ``shared=True``: one seed (a
+        Generator is used as it stands) or a sequence of one. Same seeds → same motion to the bit.
     shared : bool
-        If True, all vehicles see one realisation (one bridge, one storm); otherwise each vehicle's
-        episode has its own, independent realisation (a vector env runs independent episodes).
+        If True, all vehicles see one realisation (one bridge, one storm) drawn from one stream, so vehicle
+        i's motion then depends on the shared stream's seed and the whole batch's resets, not on its own
+        seed; otherwise each vehicle's episode has its own, independent realisation (a vector env runs
+        independent episodes).
     """
 
     def __init__(
@@ -306,7 +318,7 @@ class DeckMotionGenerator:
         storm: Storm,
         n_vehicles: int,
         dt: float,
-        rng: np.random.Generator,
+        seed: SeedLike | Sequence[SeedLike] = None,
         shared: bool = False,
     ) -> None:
         if n_vehicles < 1:
@@ -318,7 +330,6 @@ class DeckMotionGenerator:
         self.n_vehicles = n_vehicles
         self.dt = float(dt)
         self.shared = shared
-        self._rng = rng
         covariance = _stationary_covariance(self.modes)
         self._covariance = covariance
         self._discretisations: dict[int, tuple[np.ndarray, np.ndarray]] = {}
@@ -327,26 +338,53 @@ class DeckMotionGenerator:
         self.samples_per_update = max(1, int(shortest_period / (INTERPOLATION_POINTS_PER_PERIOD * self.dt)))
         self._initial_gain = _psd_sqrt(covariance)
         self._scale = _load_scale(self.modes, covariance)
+        self._mode_numbers = self.modes.number.astype(np.int64)
+        self._families = self.modes.family.astype(np.int64)
+        self._wavenumber = self.modes.number * np.pi / bridge.length  # k_j = j π / L_b, rad/m
         n_realisations = 1 if shared else n_vehicles
-        self._state = np.zeros((n_realisations, self.modes.number.size, 3))
+        if shared and not isinstance(seed, Sequence):
+            seed = [seed]
+        generators = vehicle_generators(seed, n_realisations)
+        self._state = self._stationary_states(generators)
+        self._normals = VehicleNormals(generators, n_realisations)
         self.time = np.zeros(n_vehicles)
-        self.reset()
 
-    def reset(self, mask: np.ndarray | None = None) -> None:
+    def reset(self, mask: np.ndarray | None = None, seeds: Sequence[SeedLike] | None = None) -> None:
         """Draw new stationary realisations for the vehicles in ``mask`` (all if None) and zero their time.
 
-        With ``shared=True`` the one realisation is redrawn only when every vehicle resets; a partial reset
-        lets the restarted vehicles enter the ongoing storm.
+        Parameters
+        ----------
+        mask : ndarray of bool, shape (N,), optional
+        seeds : sequence, optional
+            One int/SeedSequence/Generator per True entry of ``mask``, in order (vector-env autoreset). If
+            omitted, each reset realisation continues with a child spawned from its own current Generator.
+            With ``shared=True`` the one realisation is redrawn only when every vehicle resets, from
+            ``seeds[0]``; a partial reset lets the restarted vehicles enter the ongoing storm.
         """
-        mask = np.ones(self.n_vehicles, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
-        if mask.shape != (self.n_vehicles,):
-            raise ValueError(f"mask must have shape ({self.n_vehicles},), got {mask.shape}")
-        self.time[mask] = 0.0
-        realisation_mask = mask.all(keepdims=True) if self.shared else mask
-        count = int(realisation_mask.sum())
-        if count:
-            draws = self._rng.standard_normal((count, self.modes.number.size, 3))
-            self._state[realisation_mask] = np.einsum("mij,rmj->rmi", self._initial_gain, draws)
+        chosen = masked_indices(mask, self.n_vehicles)
+        if seeds is not None and len(seeds) != chosen.size:
+            raise ValueError(f"seeds: got {len(seeds)}, accepted: one per True entry of mask ({chosen.size})")
+        self.time[chosen] = 0.0
+        if self.shared:
+            if chosen.size < self.n_vehicles:
+                return
+            chosen, seeds = np.zeros(1, dtype=np.int64), None if seeds is None else seeds[:1]
+        if seeds is None:
+            generators = [self._normals.generators[index].spawn(1)[0] for index in chosen]
+        else:
+            generators = [as_generator(seed) for seed in seeds]
+        if chosen.size:
+            self._state[chosen] = self._stationary_states(generators)
+        self._normals.reseed(np.isin(np.arange(self._state.shape[0]), chosen), generators)
+
+    def _stationary_states(self, generators: list[np.random.Generator]) -> np.ndarray:
+        """States x = G e with G Gᵀ = P (stationary), one Generator per realisation: shape (n, M, 3)."""
+        draws = np.stack([generator.standard_normal(self._state_shape) for generator in generators])
+        return _apply_mode_matrices(self._initial_gain, draws)
+
+    @property
+    def _state_shape(self) -> tuple[int, int]:
+        return (self.modes.number.size, 3)
 
     def step(self, arc_position: np.ndarray, along_deck_speed: np.ndarray | None = None) -> DeckMotion:
         """Advance n_samples physics samples and return the motion at each axle.
@@ -365,29 +403,27 @@ class DeckMotionGenerator:
         -------
         DeckMotion
         """
-        arc_position = np.asarray(arc_position, dtype=float)
+        arc_position = np.ascontiguousarray(arc_position, dtype=float)
         if arc_position.ndim != 3 or arc_position.shape[0] != self.n_vehicles:
             raise ValueError(
                 f"arc_position must have shape (N={self.n_vehicles}, n_samples, n_axles), got {arc_position.shape}"
             )
         n_samples = arc_position.shape[1]
-        q, q_dot, q_ddot = (
-            np.broadcast_to(x, (self.n_vehicles, *x.shape[1:]))[:, :, None, :] for x in self._advance(n_samples)
+        has_speed = along_deck_speed is not None
+        speed = np.zeros((self.n_vehicles, n_samples))
+        if has_speed:
+            given = np.asarray(along_deck_speed, dtype=float).reshape(self.n_vehicles, -1)
+            speed[:] = np.broadcast_to(given, (self.n_vehicles, n_samples))
+        q, q_dot, q_ddot = self._advance(n_samples)
+        motion = np.empty((3, *arc_position.shape, len(FAMILIES)))
+        _synthesise(
+            q, q_dot, q_ddot, arc_position, speed, has_speed, self._mode_numbers, self._families,
+            self._wavenumber, self.bridge.length, motion,
         )
-        shape, slope, curvature = mode_shapes(self.modes, arc_position, self.bridge.length)
-        family_sum = np.eye(len(FAMILIES))[self.modes.family]  # (M, 3): sums the modes of each family
-        displacement = shape * q
-        velocity = shape * q_dot
-        acceleration = shape * q_ddot
-        if along_deck_speed is not None:
-            speed = np.asarray(along_deck_speed, dtype=float).reshape(self.n_vehicles, -1)
-            speed = np.broadcast_to(speed, (self.n_vehicles, n_samples))[:, :, None, None]
-            velocity = velocity + speed * slope * q
-            acceleration = acceleration + 2.0 * speed * slope * q_dot + speed**2 * curvature * q
-        return DeckMotion(displacement @ family_sum, velocity @ family_sum, acceleration @ family_sum)
+        return DeckMotion(motion[0], motion[1], motion[2])
 
     def _discretisation(self, n_steps: int) -> tuple[np.ndarray, np.ndarray]:
-        """Block-diagonal (3M × 3M) Φ = exp(A h) and noise gain G, G Gᵀ = P − Φ P Φᵀ, for h = n_steps Δt.
+        """Per-mode Φ = exp(A h) and noise gain G, G Gᵀ = P − Φ P Φᵀ, each (M, 3, 3), for h = n_steps Δt.
 
         G Gᵀ = P − Φ P Φᵀ is the exact discrete noise of a stationary process; the symmetric square root is
         used because the (q, q) entry is O(h⁵) and nearly singular for small h.
@@ -396,59 +432,232 @@ class DeckMotionGenerator:
             a, _ = _state_matrices(self.modes)
             transition = np.stack([scipy.linalg.expm(a_m * n_steps * self.dt) for a_m in a])
             noise_cov = self._covariance - transition @ self._covariance @ np.swapaxes(transition, 1, 2)
-            self._discretisations[n_steps] = (
-                scipy.linalg.block_diag(*transition),
-                scipy.linalg.block_diag(*_psd_sqrt(noise_cov)),
-            )
+            self._discretisations[n_steps] = (transition, _psd_sqrt(noise_cov))
         return self._discretisations[n_steps]
 
+    def _schedule(self, n_samples: int) -> ModalSchedule:
+        """Exact updates of at most ``samples_per_update`` Δt covering n_samples, with the Hermite basis."""
+        counts = [self.samples_per_update] * (n_samples // self.samples_per_update)
+        if n_samples % self.samples_per_update:
+            counts.append(n_samples % self.samples_per_update)
+        transitions, gains = zip(*(self._discretisation(count) for count in counts), strict=True)
+        return ModalSchedule(
+            update_counts=np.array(counts, dtype=np.int64),
+            transitions=np.stack(transitions),
+            noise_gains=np.stack(gains),
+            hermite_basis=np.concatenate([_hermite_basis(count, count * self.dt) for count in counts]),
+        )
+
     def _advance(self, n_samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Modal q, q̇, q̈ at the n_samples sample times, each (R, n_samples, M); the state moves on n_samples Δt.
-
-        The state is updated exactly every ``samples_per_update`` samples (h = that many Δt); between updates
-        q is the cubic Hermite interpolant of (q, q̇) at both ends, q̇ that of (q̇, q̈), the load f is linear,
-        and q̈ follows from the modal equation. Sample i of the call is at t + i Δt.
-        """
-        n_realisations, n_modes, _ = self._state.shape
-        omega, zeta = self.modes.angular_frequency, self.modes.damping_ratio
-        history = np.empty((n_realisations, n_samples, n_modes, 3))
-        start = self._state
-        first = 0
-        while first < n_samples:
-            n_steps = min(self.samples_per_update, n_samples - first)
-            transition, noise_gain = self._discretisation(n_steps)
-            noise = self._rng.standard_normal((n_realisations, 3 * n_modes))
-            end = (start.reshape(n_realisations, -1) @ transition.T + noise @ noise_gain.T).reshape(start.shape)
-            history[:, first : first + n_steps] = _hermite(start, end, n_steps, n_steps * self.dt, omega, zeta)
-            start = end
-            first += n_steps
-        self._state = start
+        """Modal q, q̇, q̈ at the n_samples sample times, each (R, n_samples, M); the state moves on n_samples Δt."""
+        schedule = self._schedule(n_samples)
+        noise = self._normals.draw((schedule.update_counts.size, *self._state_shape))
+        q, q_dot, q_ddot = (np.empty((self._state.shape[0], n_samples, self.modes.number.size)) for _ in range(3))
+        _advance_modes(
+            self._state, noise, schedule.update_counts, schedule.transitions, schedule.noise_gains,
+            schedule.hermite_basis, self.modes.angular_frequency**2,
+            2.0 * self.modes.damping_ratio * self.modes.angular_frequency, self._scale, q, q_dot, q_ddot,
+        )
         self.time += n_samples * self.dt
-        q, q_dot, load = history[..., 0], history[..., 1], history[..., 2]
-        q_ddot = -(omega**2) * q - 2.0 * zeta * omega * q_dot + load  # modal equation of motion
-        return q * self._scale, q_dot * self._scale, q_ddot * self._scale
+        return q, q_dot, q_ddot
 
 
-def _hermite(
-    start: np.ndarray, end: np.ndarray, n_steps: int, interval: float, omega: np.ndarray, zeta: np.ndarray
-) -> np.ndarray:
-    """States (q, q̇, f) at τ = i/n_steps, i < n_steps, between two exact states of shape (R, M, 3).
+@dataclass(frozen=True)
+class ModalSchedule:
+    """The exact modal updates of one call and the interpolation between them.
 
-    Returns shape (R, n_steps, M, 3). Cubic Hermite basis h00, h10, h01, h11 on [0, 1].
+    Attributes
+    ----------
+    update_counts : ndarray of int, shape (U,)
+        Samples covered by each update (h = count Δt).
+    transitions, noise_gains : ndarray, shape (U, M, 3, 3)
+        Φ and G of each update.
+    hermite_basis : ndarray, shape (n_samples, 6)
+        Per sample at τ = i/count of its update: h00, h h10, h01, h h11 (cubic Hermite on [0, 1], slopes
+        scaled by the interval h, s) and 1 − τ, τ (linear load).
     """
-    tau = (np.arange(n_steps) / n_steps)[None, :, None]
-    h00, h10 = 2 * tau**3 - 3 * tau**2 + 1, tau**3 - 2 * tau**2 + tau
-    h01, h11 = -2 * tau**3 + 3 * tau**2, tau**3 - tau**2
 
-    def acceleration(state: np.ndarray) -> np.ndarray:
-        return -(omega**2) * state[..., 0] - 2.0 * zeta * omega * state[..., 1] + state[..., 2]
+    update_counts: np.ndarray
+    transitions: np.ndarray
+    noise_gains: np.ndarray
+    hermite_basis: np.ndarray
 
-    a0, a1 = acceleration(start)[:, None], acceleration(end)[:, None]
-    s0, s1 = start[:, None], end[:, None]
-    q = h00 * s0[..., 0] + h10 * interval * s0[..., 1] + h01 * s1[..., 0] + h11 * interval * s1[..., 1]
-    q_dot = h00 * s0[..., 1] + h10 * interval * a0 + h01 * s1[..., 1] + h11 * interval * a1
-    load = (1 - tau) * s0[..., 2] + tau * s1[..., 2]
-    return np.stack([q, q_dot, load], axis=-1)
+
+def _hermite_basis(n_steps: int, interval: float) -> np.ndarray:
+    """Rows (h00, h h10, h01, h h11, 1 − τ, τ) at τ = i/n_steps, i < n_steps, shape (n_steps, 6)."""
+    tau = np.arange(n_steps) / n_steps
+    tau_2, tau_3 = tau * tau, tau * tau * tau
+    return np.stack(
+        [
+            2 * tau_3 - 3 * tau_2 + 1,
+            interval * (tau_3 - 2 * tau_2 + tau),
+            -2 * tau_3 + 3 * tau_2,
+            interval * (tau_3 - tau_2),
+            1 - tau,
+            tau,
+        ],
+        axis=1,
+    )
+
+
+def _apply_mode_matrices(matrices: np.ndarray, vectors: np.ndarray) -> np.ndarray:
+    """y_rmi = Σ_j C_mij x_rmj for C (M, 3, 3) and x (R, M, 3), as an explicit three-term sum.
+
+    Written out rather than as a matmul so that each realisation's result is the same whatever R.
+    """
+    return (
+        matrices[None, :, :, 0] * vectors[:, :, None, 0]
+        + matrices[None, :, :, 1] * vectors[:, :, None, 1]
+        + matrices[None, :, :, 2] * vectors[:, :, None, 2]
+    )
+
+
+def advance_modes_numpy(
+    state: np.ndarray,
+    noise: np.ndarray,
+    schedule: ModalSchedule,
+    omega_squared: np.ndarray,
+    damping: np.ndarray,
+    scale: np.ndarray,
+) -> tuple[np.ndarray, ...]:
+    """Reference (numpy) for the compiled modal update: q, q̇, q̈ (R, n, M) and the new state (R, M, 3).
+
+    Each update is exact, x ← Φ x + G e; between updates q is the cubic Hermite interpolant of (q, q̇) at
+    both ends, q̇ that of (q̇, q̈), the load f is linear, and q̈ = −ω² q − 2ζω q̇ + f (modal equation); all are
+    multiplied by the load scale c_j. ``noise`` is (R, U, M, 3).
+    """
+    outputs = []
+    first = 0
+    for update, count in enumerate(schedule.update_counts):
+        end = (
+            _apply_mode_matrices(schedule.transitions[update], state)
+            + _apply_mode_matrices(schedule.noise_gains[update], noise[:, update])
+        )
+        basis = schedule.hermite_basis[first : first + count][None, :, None, :]
+        start_acceleration = -omega_squared * state[..., 0] - damping * state[..., 1] + state[..., 2]
+        end_acceleration = -omega_squared * end[..., 0] - damping * end[..., 1] + end[..., 2]
+        x0, x1, y0, y1 = (value[:, None] for value in (state[..., 0], state[..., 1], end[..., 0], end[..., 1]))
+        q = basis[..., 0] * x0 + basis[..., 1] * x1 + basis[..., 2] * y0 + basis[..., 3] * y1
+        q_dot = (basis[..., 0] * x1 + basis[..., 1] * start_acceleration[:, None] + basis[..., 2] * y1
+                 + basis[..., 3] * end_acceleration[:, None])
+        load = basis[..., 4] * state[:, None, :, 2] + basis[..., 5] * end[:, None, :, 2]
+        q_ddot = -omega_squared * q - damping * q_dot + load
+        outputs.append((q * scale, q_dot * scale, q_ddot * scale))
+        state = end
+        first += count
+    q, q_dot, q_ddot = (np.concatenate(parts, axis=1) for parts in zip(*outputs, strict=True))
+    return q, q_dot, q_ddot, state
+
+
+@numba.njit(cache=True)
+def _advance_modes(
+    state, noise, update_counts, transitions, noise_gains, hermite_basis, omega_squared, damping, scale,
+    q_out, q_dot_out, q_ddot_out,
+):  # pragma: no cover - compiled; checked against advance_modes_numpy
+    """Compiled :func:`advance_modes_numpy`; ``state`` is advanced in place, the outputs filled."""
+    n_realisations, n_modes = state.shape[0], state.shape[1]
+    start, end = np.empty(3), np.empty(3)
+    for realisation in range(n_realisations):
+        for mode in range(n_modes):
+            for i in range(3):
+                start[i] = state[realisation, mode, i]
+            first = 0
+            for update in range(update_counts.size):
+                for i in range(3):
+                    phi, gain = transitions[update, mode, i], noise_gains[update, mode, i]
+                    e = noise[realisation, update, mode]
+                    end[i] = (phi[0] * start[0] + phi[1] * start[1] + phi[2] * start[2]) + (
+                        gain[0] * e[0] + gain[1] * e[1] + gain[2] * e[2]
+                    )
+                w2, c = omega_squared[mode], damping[mode]
+                start_acceleration = -w2 * start[0] - c * start[1] + start[2]
+                end_acceleration = -w2 * end[0] - c * end[1] + end[2]
+                for sample in range(first, first + update_counts[update]):
+                    b = hermite_basis[sample]
+                    q = b[0] * start[0] + b[1] * start[1] + b[2] * end[0] + b[3] * end[1]
+                    q_dot = b[0] * start[1] + b[1] * start_acceleration + b[2] * end[1] + b[3] * end_acceleration
+                    load = b[4] * start[2] + b[5] * end[2]
+                    q_ddot = -w2 * q - c * q_dot + load
+                    q_out[realisation, sample, mode] = q * scale[mode]
+                    q_dot_out[realisation, sample, mode] = q_dot * scale[mode]
+                    q_ddot_out[realisation, sample, mode] = q_ddot * scale[mode]
+                for i in range(3):
+                    start[i] = end[i]
+                first += update_counts[update]
+            for i in range(3):
+                state[realisation, mode, i] = start[i]
+
+
+def synthesise_numpy(
+    q: np.ndarray,
+    q_dot: np.ndarray,
+    q_ddot: np.ndarray,
+    modes: ModeSet,
+    arc_position: np.ndarray,
+    bridge_length: float,
+    along_deck_speed: np.ndarray | None,
+) -> np.ndarray:
+    """Reference (numpy) for the compiled synthesis: (displacement, velocity, acceleration) at the axles.
+
+    u_d = Σ_j φ_j q_j over the modes of family d (in mode order), with the convective terms of
+    :meth:`DeckMotionGenerator.step` when ``along_deck_speed`` (N, n) is given. q, q̇, q̈ are (R, n, M) with
+    R = 1 (shared) or N; returns shape (3, N, n, n_axles, 3).
+    """
+    shape, slope, curvature = mode_shapes(modes, arc_position, bridge_length)
+    q, q_dot, q_ddot = (np.broadcast_to(x, (arc_position.shape[0], *x.shape[1:]))[:, :, None, :]
+                        for x in (q, q_dot, q_ddot))
+    terms = [shape * q, shape * q_dot, shape * q_ddot]
+    if along_deck_speed is not None:
+        speed = along_deck_speed[:, :, None, None]
+        terms[1] = terms[1] + speed * slope * q
+        terms[2] = terms[2] + 2.0 * speed * slope * q_dot + speed * speed * curvature * q
+    motion = np.zeros((3, *arc_position.shape, len(FAMILIES)))
+    for mode, family in enumerate(modes.family):
+        for quantity in range(3):
+            motion[quantity, ..., family] = motion[quantity, ..., family] + terms[quantity][..., mode]
+    return motion
+
+
+@numba.njit(cache=True)
+def _synthesise(
+    q, q_dot, q_ddot, arc_position, speed, has_speed, mode_numbers, families, wavenumber, bridge_length, motion,
+):  # pragma: no cover - compiled; checked against synthesise_numpy
+    """Compiled :func:`synthesise_numpy` into ``motion`` (3, N, n, n_axles, 3); sin(jθ), cos(jθ) by recurrence."""
+    n_vehicles, n_samples, n_axles = arc_position.shape
+    shared = q.shape[0] == 1
+    j_max = mode_numbers.max()
+    sines, cosines = np.empty(j_max + 1), np.empty(j_max + 1)
+    for vehicle in range(n_vehicles):
+        realisation = 0 if shared else vehicle
+        for sample in range(n_samples):
+            s_dot = speed[vehicle, sample]
+            for axle in range(n_axles):
+                for quantity in range(3):
+                    for family in range(3):
+                        motion[quantity, vehicle, sample, axle, family] = 0.0
+                s = arc_position[vehicle, sample, axle]
+                if not (s >= 0.0 and s <= bridge_length):
+                    continue
+                theta = np.pi * s / bridge_length
+                sin_1, cos_1 = np.sin(theta), np.cos(theta)
+                sines[0], cosines[0] = 0.0, 1.0
+                for j in range(1, j_max + 1):  # sin(jθ) = sin((j−1)θ) cos θ + cos((j−1)θ) sin θ
+                    sines[j] = sines[j - 1] * cos_1 + cosines[j - 1] * sin_1
+                    cosines[j] = cosines[j - 1] * cos_1 - sines[j - 1] * sin_1
+                for mode in range(mode_numbers.size):
+                    family = families[mode]
+                    phi = sines[mode_numbers[mode]]
+                    x = q[realisation, sample, mode]
+                    v, a = q_dot[realisation, sample, mode], q_ddot[realisation, sample, mode]
+                    displacement, velocity, acceleration = phi * x, phi * v, phi * a
+                    if has_speed:
+                        k = wavenumber[mode]
+                        slope, curvature = k * cosines[mode_numbers[mode]], -(k * k) * phi
+                        velocity = velocity + s_dot * slope * x
+                        acceleration = acceleration + 2.0 * s_dot * slope * v + s_dot * s_dot * curvature * x
+                    motion[0, vehicle, sample, axle, family] += displacement
+                    motion[1, vehicle, sample, axle, family] += velocity
+                    motion[2, vehicle, sample, axle, family] += acceleration
 
 
 def _psd_sqrt(matrices: np.ndarray) -> np.ndarray:

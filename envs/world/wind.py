@@ -39,9 +39,12 @@ and vehicle, batched over N.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numba
 import numpy as np
+from kinetosis.envs.world.noise import SeedLike, VehicleNormals, as_generator, masked_indices, vehicle_generators
 from kinetosis.envs.world.storms import Storm, WindConditions
 
 COMPONENTS = ("u", "v", "w")
@@ -228,6 +231,10 @@ def chinese_hat_gust(
 class TurbulenceGenerator:
     """Online turbulence (u′, v′, w′) seen by N moving vehicles; see the module notes for the method.
 
+    Every vehicle draws from its own normal stream (:class:`~kinetosis.envs.world.noise.VehicleNormals`) and
+    its OU update is computed element by element, so vehicle i's turbulence is bit-identical for any N and
+    whatever the other vehicles' resets.
+
     Parameters
     ----------
     wind : WindConditions or Storm
@@ -236,11 +243,14 @@ class TurbulenceGenerator:
         N.
     dt : float
         Sample interval Δt, s.
-    rng : numpy.random.Generator
-        Source of every random draw (same seed → same turbulence to the bit).
+    seed : int, SeedSequence, Generator, None, or a sequence of N of those
+        Vehicle i's stream: entry i of a sequence, else child i spawned from the one seed or Generator
+        (:func:`~kinetosis.envs.world.noise.vehicle_generators`). Same seeds → same turbulence to the bit.
     """
 
-    def __init__(self, wind: WindConditions | Storm, n_vehicles: int, dt: float, rng: np.random.Generator) -> None:
+    def __init__(
+        self, wind: WindConditions | Storm, n_vehicles: int, dt: float, seed: SeedLike | Sequence[SeedLike] = None
+    ) -> None:
         if n_vehicles < 1:
             raise ValueError(f"n_vehicles must be >= 1, got {n_vehicles}")
         if not dt > 0.0:
@@ -248,19 +258,38 @@ class TurbulenceGenerator:
         self.wind = _wind(wind)
         self.n_vehicles = n_vehicles
         self.dt = float(dt)
-        self._rng = rng
         # Standard deviation of each OU term, (3, K): σ_i √w_k.
         self._term_std = self.wind.turbulence_std[:, None] * np.sqrt(OU_WEIGHTS)
-        self._state = np.zeros((n_vehicles, len(COMPONENTS), OU_WEIGHTS.size))
-        self.reset()
+        generators = vehicle_generators(seed, n_vehicles)
+        self._state = self._stationary_states(generators)
+        self._normals = VehicleNormals(generators, n_vehicles)
 
-    def reset(self, mask: np.ndarray | None = None) -> None:
-        """Draw stationary initial states for the vehicles in ``mask`` (all if None)."""
-        mask = np.ones(self.n_vehicles, dtype=bool) if mask is None else np.asarray(mask, dtype=bool)
-        if mask.shape != (self.n_vehicles,):
-            raise ValueError(f"mask must have shape ({self.n_vehicles},), got {mask.shape}")
-        draws = self._rng.standard_normal((int(mask.sum()), *self._state.shape[1:]))
-        self._state[mask] = draws * self._term_std
+    def reset(self, mask: np.ndarray | None = None, seeds: Sequence[SeedLike] | None = None) -> None:
+        """Draw stationary initial states for the vehicles in ``mask`` (all if None) from new streams.
+
+        Parameters
+        ----------
+        mask : ndarray of bool, shape (N,), optional
+        seeds : sequence, optional
+            One int/SeedSequence/Generator per True entry of ``mask``, in order (vector-env autoreset). If
+            omitted, each reset vehicle continues with a child spawned from its own current Generator, so
+            its realisation still depends only on its own seed and history.
+        """
+        chosen = masked_indices(mask, self.n_vehicles)
+        if seeds is None:
+            generators = [self._normals.generators[vehicle].spawn(1)[0] for vehicle in chosen]
+        elif len(seeds) != chosen.size:
+            raise ValueError(f"seeds: got {len(seeds)}, accepted: one per True entry of mask ({chosen.size})")
+        else:
+            generators = [as_generator(seed) for seed in seeds]
+        if chosen.size:
+            self._state[chosen] = self._stationary_states(generators)
+        self._normals.reseed(np.isin(np.arange(self.n_vehicles), chosen), generators)
+
+    def _stationary_states(self, generators: list[np.random.Generator]) -> np.ndarray:
+        """OU terms drawn from their stationary law N(0, σ_i² w_k), one Generator per vehicle: (n, 3, K)."""
+        draws = np.stack([generator.standard_normal(self._term_std.shape) for generator in generators])
+        return draws * self._term_std
 
     def sample(self, effective_speed: np.ndarray, n_samples: int) -> np.ndarray:
         """The next n_samples of (u′, v′, w′), m/s, shape (N, n_samples, 3); sample i is at t + i Δt.
@@ -280,14 +309,57 @@ class TurbulenceGenerator:
         tau = _time_scale(self.wind, effective_speed)[..., None] * OU_TIME_FACTORS  # (N, 3, K), s
         decay = np.exp(-self.dt / tau)
         gain = np.sqrt(1.0 - decay**2) * self._term_std  # exact OU step keeps the variance
-        noise = self._rng.standard_normal((n_samples, *self._state.shape))
+        noise = self._normals.draw((n_samples, *self._state.shape[1:]))
         output = np.empty((self.n_vehicles, n_samples, len(COMPONENTS)))
-        state = self._state
-        for sample in range(n_samples):
-            output[:, sample] = state.sum(axis=-1)
-            state = decay * state + gain * noise[sample]
-        self._state = state
+        _advance_turbulence(self._state, decay, gain, noise, output)
         return output
+
+
+def advance_turbulence_numpy(
+    state: np.ndarray, decay: np.ndarray, gain: np.ndarray, noise: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Reference (numpy) for the compiled OU-sum kernel: the same operations in the same order.
+
+    Parameters
+    ----------
+    state, decay, gain : ndarray, shape (N, 3, K)
+        OU terms x_k, a_k = exp(−Δt/τ_k) and √(1 − a_k²) σ_i √w_k.
+    noise : ndarray, shape (N, n_samples, 3, K)
+        Standard normals e.
+
+    Returns
+    -------
+    output, state : ndarray
+        Σ_k x_k at each sample, shape (N, n_samples, 3), and the state after the last sample.
+    """
+    output = np.empty(noise.shape[:3])
+    for sample in range(noise.shape[1]):
+        total = state[..., 0]
+        for term in range(1, state.shape[-1]):
+            total = total + state[..., term]
+        output[:, sample] = total
+        state = decay * state + gain * noise[:, sample]  # x ← a x + √(1 − a²) s e (exact OU step)
+    return output, state
+
+
+@numba.njit(cache=True)
+def _advance_turbulence(
+    state: np.ndarray, decay: np.ndarray, gain: np.ndarray, noise: np.ndarray, output: np.ndarray
+) -> None:
+    """Compiled :func:`advance_turbulence_numpy`: ``state`` is advanced in place, ``output`` filled."""
+    n_vehicles, n_samples, n_components, n_terms = noise.shape
+    for vehicle in range(n_vehicles):
+        for component in range(n_components):
+            for sample in range(n_samples):
+                total = state[vehicle, component, 0]
+                for term in range(1, n_terms):
+                    total = total + state[vehicle, component, term]
+                output[vehicle, sample, component] = total
+                for term in range(n_terms):
+                    state[vehicle, component, term] = (
+                        decay[vehicle, component, term] * state[vehicle, component, term]
+                        + gain[vehicle, component, term] * noise[vehicle, sample, component, term]
+                    )
 
 
 @dataclass(frozen=True)
@@ -324,16 +396,20 @@ class WindModel:
     n_vehicles : int
     dt : float
         Physics sample interval Δt, s.
-    rng : numpy.random.Generator
+    seed : int, SeedSequence, Generator, None, or a sequence of N of those
+        Per-vehicle turbulence streams (see :class:`TurbulenceGenerator`).
     """
 
-    def __init__(self, wind: WindConditions | Storm, n_vehicles: int, dt: float, rng: np.random.Generator) -> None:
+    def __init__(
+        self, wind: WindConditions | Storm, n_vehicles: int, dt: float, seed: SeedLike | Sequence[SeedLike] = None
+    ) -> None:
         self.wind = _wind(wind)
-        self.turbulence = TurbulenceGenerator(self.wind, n_vehicles, dt, rng)
+        self.turbulence = TurbulenceGenerator(self.wind, n_vehicles, dt, seed)
 
-    def reset(self, mask: np.ndarray | None = None) -> None:
-        """New turbulence realisations for the vehicles in ``mask`` (all if None)."""
-        self.turbulence.reset(mask)
+    def reset(self, mask: np.ndarray | None = None, seeds: Sequence[SeedLike] | None = None) -> None:
+        """New turbulence realisations for the vehicles in ``mask`` (all if None); see
+        :meth:`TurbulenceGenerator.reset` for ``seeds`` (one per True entry of ``mask``)."""
+        self.turbulence.reset(mask, seeds)
 
     def sample(
         self,

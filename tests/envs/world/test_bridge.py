@@ -7,10 +7,14 @@ from kinetosis.envs.world.bridge import (
     BridgeConfig,
     DeckMotionGenerator,
     ModeFamily,
+    _advance_modes,
+    _synthesise,
+    advance_modes_numpy,
     deck_motion_spectra,
     load_bridge,
     modal_spectra,
     mode_set,
+    synthesise_numpy,
 )
 from kinetosis.envs.world.storms import DeckMotionRms, load_storm
 
@@ -58,7 +62,7 @@ def test_modal_spectrum_peaks_at_the_mode_with_half_power_bandwidth_two_zeta_f()
 def test_simulated_modes_have_the_configured_rms_period_and_damping():
     bridge, storm = single_mode_case()
     n_vehicles, dt, n_samples = 48, 0.25, 6400  # 1600 s each
-    generator = DeckMotionGenerator(bridge, storm, n_vehicles, dt, np.random.default_rng(5))
+    generator = DeckMotionGenerator(bridge, storm, n_vehicles, dt, 5)
     motion = generator.step(np.full((n_vehicles, n_samples, 1), LENGTH / 2))
     series = motion.displacement[:, :, 0, :]  # φ_1(L/2) = 1: the modal coordinates
     assert series.std(axis=(0, 1)) == pytest.approx([0.5, 0.1, np.deg2rad(0.3)], rel=0.1)
@@ -89,7 +93,7 @@ def test_storm_vertical_acceleration_band_and_rms_fit_the_spec():
     # closed-form σ over the band vs a simulation averaged over the same positions
     sigma_closed = np.sqrt(np.trapezoid(psd, frequency))
     assert 0.05 <= sigma_closed <= 0.2
-    generator = DeckMotionGenerator(BRIDGE, STORM, len(positions), 0.1, np.random.default_rng(2))
+    generator = DeckMotionGenerator(BRIDGE, STORM, len(positions), 0.1, 2)
     motion = generator.step(np.broadcast_to(positions[:, None, None], (len(positions), 6000, 1)))
     sigma_simulated = motion.acceleration[..., 1].std()
     # the coloured load's broadband part above 1 Hz is outside the closed-form band: allow 10 %
@@ -99,7 +103,7 @@ def test_storm_vertical_acceleration_band_and_rms_fit_the_spec():
 
 
 def test_no_motion_at_the_anchored_ends_or_off_the_bridge():
-    generator = DeckMotionGenerator(BRIDGE, STORM, 3, 0.005, np.random.default_rng(0))
+    generator = DeckMotionGenerator(BRIDGE, STORM, 3, 0.005, 0)
     positions = np.array([0.0, LENGTH, -10.0, LENGTH + 10.0])
     motion = generator.step(np.broadcast_to(positions, (3, 20, 4)), along_deck_speed=np.full(3, 20.0))
     assert np.abs(motion.displacement[:, :, :2]).max() < 1e-12
@@ -107,7 +111,7 @@ def test_no_motion_at_the_anchored_ends_or_off_the_bridge():
 
 
 def test_convective_velocity_matches_the_derivative_along_the_path():
-    generator = DeckMotionGenerator(BRIDGE, STORM, 4, 0.005, np.random.default_rng(9))
+    generator = DeckMotionGenerator(BRIDGE, STORM, 4, 0.005, 9)
     speed = 30.0
     time = np.arange(400) * 0.005
     path = 1000.0 + speed * time
@@ -122,12 +126,12 @@ def test_same_seed_same_motion_independent_vehicles_and_shared_mode():
     positions = np.full((6, 2000, 1), 1300.0)
 
     def run(seed, shared=False):
-        return DeckMotionGenerator(BRIDGE, STORM, 6, 0.1, np.random.default_rng(seed), shared=shared).step(positions)
+        return DeckMotionGenerator(BRIDGE, STORM, 6, 0.1, seed, shared=shared).step(positions)
 
     a, b = run(4), run(4)
     assert np.array_equal(a.displacement, b.displacement) and np.array_equal(a.acceleration, b.acceleration)
     # independence across the batch: 300 vehicle pairs, correlation at one instant (σ ≈ 1/√300 = 0.06)
-    many = DeckMotionGenerator(BRIDGE, STORM, 600, 0.1, np.random.default_rng(8)).step(np.full((600, 1, 1), 1300.0))
+    many = DeckMotionGenerator(BRIDGE, STORM, 600, 0.1, 8).step(np.full((600, 1, 1), 1300.0))
     vertical = many.displacement[:, 0, 0, 1]
     assert abs(np.corrcoef(vertical[0::2], vertical[1::2])[0, 1]) < 0.25
     shared = run(4, shared=True).displacement
@@ -135,14 +139,14 @@ def test_same_seed_same_motion_independent_vehicles_and_shared_mode():
 
 
 def test_masked_reset_and_still_storm():
-    generator = DeckMotionGenerator(BRIDGE, STORM, 4, 0.1, np.random.default_rng(1))
+    generator = DeckMotionGenerator(BRIDGE, STORM, 4, 0.1, 1)
     generator.step(np.full((4, 10, 1), 100.0))
     before = generator._state.copy()
     generator.reset(np.array([False, True, False, False]))
     changed = np.any(generator._state != before, axis=(1, 2))
     assert changed.tolist() == [False, True, False, False]
     assert generator.time.tolist() == pytest.approx([1.0, 0.0, 1.0, 1.0])
-    still = DeckMotionGenerator(BRIDGE, load_storm("none"), 2, 0.1, np.random.default_rng(1))
+    still = DeckMotionGenerator(BRIDGE, load_storm("none"), 2, 0.1, 1)
     assert np.all(still.step(np.full((2, 5, 2), 2500.0)).acceleration == 0)
 
 
@@ -155,3 +159,66 @@ def test_mode_count_mismatch_is_a_clear_error():
 def test_bridge_config_rejects_inconsistent_mode_lists():
     with pytest.raises(ValueError, match="one length"):
         ModeFamily(mode_numbers=[1, 2], periods=[5.0], damping_ratios=[0.02, 0.02])
+
+
+def run_deck(vehicles, shared=False, steps=4):
+    """Deck motion over ``steps`` calls for the given vehicle ids (seeds and positions depend on the id only);
+    vehicles 1 and 5 restart after call 1 with new seeds, vehicle 2 without one (its own stream goes on)."""
+    vehicles = np.asarray(vehicles)
+    seeds = 7 if shared else [int(20 + v) for v in vehicles]
+    deck = DeckMotionGenerator(BRIDGE, STORM, vehicles.size, 0.005, seeds, shared=shared)
+    speed = 15.0 + vehicles
+    start = 100.0 + 350.0 * vehicles
+    results = []
+    for step in range(steps):
+        if step == 2 and not shared:
+            reseeded = np.isin(vehicles, [1, 5])
+            deck.reset(reseeded, [int(200 + v) for v in vehicles[reseeded]])
+            deck.reset(vehicles == 2)
+        time = (step * 20 + np.arange(20)) * 0.005
+        front = start[:, None] + speed[:, None] * time[None, :]
+        axles = np.stack([front, front - 8.375], axis=-1)
+        motion = deck.step(axles, along_deck_speed=speed)
+        results.append(np.stack([motion.displacement, motion.velocity, motion.acceleration]))
+    return np.stack(results, axis=1)  # (3, steps, N, 20, 2, 3)
+
+
+def test_each_vehicle_sees_the_same_deck_motion_to_the_bit_whatever_the_batch():
+    batch = run_deck(range(13))
+    for vehicle in (0, 1, 2, 5, 12):
+        assert np.array_equal(batch[:, :, vehicle], run_deck([vehicle])[:, :, 0]), vehicle
+    assert np.array_equal(run_deck(range(8)), batch[:, :, :8])
+    assert np.abs(batch[0, :, :, :, 0, 1]).min() > 0  # every vehicle is on the deck and moving
+    shared = run_deck(range(8), shared=True)
+    # one realisation: vehicles at the same place would see the same motion; here check one vehicle vs N = 1
+    assert np.array_equal(shared[:, :, 0], run_deck([0], shared=True)[:, :, 0])
+
+
+def test_compiled_modal_update_and_synthesis_equal_the_numpy_references():
+    n_realisations, n_samples = 5, 47  # 47 samples at 0.05 s: updates of 2 samples and a remainder of 1
+    deck = DeckMotionGenerator(BRIDGE, STORM, n_realisations, 0.05, list(range(n_realisations)))
+    schedule = deck._schedule(n_samples)
+    assert schedule.update_counts.tolist() == [deck.samples_per_update] * (n_samples // 2) + [1]
+    rng = np.random.default_rng(0)
+    state = rng.standard_normal((n_realisations, deck.modes.number.size, 3))
+    noise = rng.standard_normal((n_realisations, schedule.update_counts.size, deck.modes.number.size, 3))
+    omega_squared = deck.modes.angular_frequency**2
+    damping = 2.0 * deck.modes.damping_ratio * deck.modes.angular_frequency
+    expected = advance_modes_numpy(state.copy(), noise, schedule, omega_squared, damping, deck._scale)
+    compiled = [np.empty((n_realisations, n_samples, deck.modes.number.size)) for _ in range(3)]
+    _advance_modes(state, noise, schedule.update_counts, schedule.transitions, schedule.noise_gains,
+                   schedule.hermite_basis, omega_squared, damping, deck._scale, *compiled)
+    for got, want in zip([*compiled, state], expected, strict=True):
+        assert np.array_equal(got, want)
+
+    positions = rng.uniform(-100.0, LENGTH + 100.0, (n_realisations, n_samples, 2))
+    positions[0, :3, 0] = [0.0, LENGTH, 2500.0]
+    speed = rng.uniform(5.0, 30.0, (n_realisations, n_samples))
+    for along_deck_speed in (speed, None):
+        for q_set in (compiled, [x[:1] for x in compiled]):  # independent and shared realisations
+            want = synthesise_numpy(*q_set, deck.modes, positions, LENGTH, along_deck_speed)
+            got = np.empty_like(want)
+            _synthesise(*q_set, positions, speed, along_deck_speed is not None, deck._mode_numbers,
+                        deck._families, deck._wavenumber, LENGTH, got)
+            # sin/cos of numpy (SIMD) and of the compiled libm call may differ in the last bit
+            np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-15 * np.abs(want).max())

@@ -13,6 +13,8 @@ from kinetosis.envs.world.wind import (
     KAIMAL_FIT_MAX_ERROR_DB,
     TurbulenceGenerator,
     WindModel,
+    _advance_turbulence,
+    advance_turbulence_numpy,
     chinese_hat_gust,
     generator_spectrum,
     mean_wind_angle,
@@ -80,7 +82,7 @@ def test_generator_spectrum_is_within_the_stated_fit_error(speed, component):
 
 def test_simulated_turbulence_rms_and_psd_match_n400_with_doppler_speed():
     n_vehicles, dt, n_samples, effective_speed = 96, 0.05, 8000, 35.0
-    generator = TurbulenceGenerator(STORM, n_vehicles, dt, np.random.default_rng(1))
+    generator = TurbulenceGenerator(STORM, n_vehicles, dt, seed=1)
     series = generator.sample(np.full(n_vehicles, effective_speed), n_samples)
     sigma = STORM.wind.turbulence_std
     # RMS within 5 % of I Ū (the spatial variance is unchanged by the vehicle's motion)
@@ -168,7 +170,7 @@ def test_gusts_reject_non_positive_time_scales():
 
 def test_wind_model_is_deterministic_and_masked_reset_touches_only_masked_vehicles():
     def run(seed):
-        model = WindModel(STORM, 8, 0.005, np.random.default_rng(seed))
+        model = WindModel(STORM, 8, 0.005, seed)
         first = model.sample(np.zeros(8), np.full(8, 20.0), 20)
         return model, first
 
@@ -183,6 +185,56 @@ def test_wind_model_is_deterministic_and_masked_reset_touches_only_masked_vehicl
 
 
 def test_still_air_gives_the_vehicles_own_head_wind():
-    model = WindModel(load_storm("none"), 4, 0.005, np.random.default_rng(0))
+    model = WindModel(load_storm("none"), 4, 0.005, 0)
     sample = model.sample(np.linspace(0, 3, 4), np.full(4, 25.0), 20)
     assert np.allclose(sample.relative_speed, 25.0) and np.allclose(sample.yaw_angle, 0.0)
+
+
+def run_vehicles(vehicles, steps=4):
+    """WindModel over ``steps`` calls for the given vehicle ids (their seeds and inputs depend on the id only);
+    vehicles 1 and 5 restart after call 1 with new seeds, vehicle 2 without one (continuing its own stream)."""
+    vehicles = np.asarray(vehicles)
+    model = WindModel(STORM, vehicles.size, 0.005, [int(10 + v) for v in vehicles])
+    heading, speed = 0.3 * vehicles, 15.0 + 2.0 * vehicles
+    samples = []
+    for step in range(steps):
+        if step == 2:
+            reseeded = np.isin(vehicles, [1, 5])
+            model.reset(reseeded, [int(100 + v) for v in vehicles[reseeded]])
+            model.reset(vehicles == 2)
+        sample = model.sample(heading, speed, 20, lateral_velocity=0.1 * vehicles[:, None])
+        samples.append(np.stack([sample.wind_speed, sample.wind_angle, sample.vertical, sample.yaw_angle]))
+    return np.stack(samples, axis=1)  # (4 quantities, steps, N, n_samples)
+
+
+def test_each_vehicle_sees_the_same_wind_to_the_bit_whatever_the_batch():
+    batch = run_vehicles(range(13))
+    for vehicle in (0, 1, 2, 5, 12):
+        assert np.array_equal(batch[:, :, vehicle], run_vehicles([vehicle])[:, :, 0]), vehicle
+    eight = run_vehicles(range(8))
+    assert np.array_equal(eight, batch[:, :, :8])
+    assert np.array_equal(run_vehicles(range(13)), batch)  # same seeds, same wind
+
+
+def test_compiled_turbulence_kernel_equals_the_numpy_reference():
+    rng = np.random.default_rng(3)
+    state = rng.standard_normal((7, 3, 6))
+    decay, gain = rng.uniform(0.0, 1.0, (7, 3, 6)), rng.uniform(0.0, 2.0, (7, 3, 6))
+    noise = rng.standard_normal((7, 25, 3, 6))
+    expected_output, expected_state = advance_turbulence_numpy(state.copy(), decay, gain, noise)
+    output = np.empty((7, 25, 3))
+    _advance_turbulence(state, decay, gain, noise, output)
+    assert np.array_equal(output, expected_output) and np.array_equal(state, expected_state)
+
+
+def test_unseeded_reset_changes_only_the_masked_vehicles_realisation():
+    model = WindModel(STORM, 3, 0.005, [1, 2, 3])
+    model.sample(np.zeros(3), np.full(3, 20.0), 5)
+    fresh = WindModel(STORM, 3, 0.005, [1, 2, 3])
+    fresh.sample(np.zeros(3), np.full(3, 20.0), 5)
+    model.reset(np.array([False, True, False]))
+    a, b = model.sample(np.zeros(3), np.full(3, 20.0), 5), fresh.sample(np.zeros(3), np.full(3, 20.0), 5)
+    assert np.array_equal(a.wind_speed[[0, 2]], b.wind_speed[[0, 2]])
+    assert not np.any(a.wind_speed[1] == b.wind_speed[1])
+    with pytest.raises(ValueError, match="seeds: got 2, accepted: one per True entry of mask \\(1\\)"):
+        model.reset(np.array([False, True, False]), [4, 5])
