@@ -14,7 +14,11 @@ from importlib.metadata import PackageNotFoundError, version
 
 from kinetosis.envs.config import ConfigError
 
-SUBCOMMAND_MODULES: tuple[str, ...] = ("kinetosis.training.analyze", "kinetosis.training.world_cli")
+SUBCOMMAND_MODULES: tuple[str, ...] = (
+    "kinetosis.training.analyze",
+    "kinetosis.training.world_cli",
+    "kinetosis.training.export_motion",
+)
 
 
 def package_version() -> str:
