@@ -135,9 +135,8 @@ class VehicleNormals:
         for vehicle, generator in zip(chosen, generators, strict=True):
             self._generators[vehicle] = generator
         _require_distinct(self._generators, "seeds")
-        unread = self._buffer.shape[1] - self._position
         for vehicle in chosen:
-            self._buffer[vehicle, self._position :] = self._generators[vehicle].standard_normal(unread)
+            self._generators[vehicle].standard_normal(out=self._buffer[vehicle, self._position :])
 
     def _refill(self, count: int) -> None:
         """New buffer: the unread tail, then fresh values up to max(block, count) per vehicle.
@@ -148,9 +147,8 @@ class VehicleNormals:
         width = max(self.block_size, count)
         buffer = np.empty((self.n_vehicles, width))
         buffer[:, : tail.shape[1]] = tail
-        fresh = width - tail.shape[1]
         for vehicle, generator in enumerate(self._generators):
-            buffer[vehicle, tail.shape[1] :] = generator.standard_normal(fresh)
+            generator.standard_normal(out=buffer[vehicle, tail.shape[1] :])
         self._buffer = buffer
         self._position = 0
 
