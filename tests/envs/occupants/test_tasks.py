@@ -1,0 +1,57 @@
+"""Gaze schedules: closed-form angles, segment switching, display height, YAML-style validation."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from kinetosis.envs.occupants.tasks import (
+    LOOK_REARWARD,
+    GazeSequence,
+    LookAroundGaze,
+    ReadingGaze,
+    read_then,
+    standard_task,
+)
+from pydantic import TypeAdapter, ValidationError
+
+
+def test_reading_pitch_points_at_the_display_and_sweeps_each_line():
+    reading = ReadingGaze(display_distance=0.5, display_drop=0.5, line_duration=4.0, line_half_width=0.1)
+    yaw, pitch = reading.gaze(np.array([0.0, 1.0, 2.0, 3.999, 4.0, 9.0]))
+    np.testing.assert_allclose(pitch, np.pi / 4)  # 0.5 m down at 0.5 m: 45°
+    np.testing.assert_allclose(yaw, [0.1, 0.05, 0.0, -0.1 + 0.2 * 0.001 / 4, 0.1, 0.05], atol=1e-12)
+
+
+def test_a_high_display_lowers_the_gaze_less_than_a_low_one():
+    high, low = ReadingGaze(display_drop=0.05), ReadingGaze(display_drop=0.45)
+    assert high.pitch == pytest.approx(np.arctan2(0.05, 0.45)) and low.pitch == pytest.approx(np.arctan2(0.45, 0.45))
+
+
+def test_case_b_reads_for_50_s_then_gazes_rearward():
+    schedule = read_then(LOOK_REARWARD)
+    t = np.array([0.0, 49.9, 50.0, 600.0])
+    yaw, pitch = schedule.gaze(t)
+    assert np.all(pitch[:2] == ReadingGaze().pitch)
+    np.testing.assert_array_equal(yaw[2:], np.pi)
+    np.testing.assert_array_equal(pitch[2:], 0.0)
+
+
+def test_standard_task_segments_in_the_paper_s_order():
+    schedule = standard_task(forward_duration=10, reading_duration=20, look_around_duration=8)
+    yaw, pitch = schedule.gaze(np.array([5.0, 15.0, 32.0, 40.0, 1000.0]))
+    assert (yaw[0], pitch[0]) == (0.0, 0.0)
+    assert pitch[1] == pytest.approx(ReadingGaze().pitch)
+    around = LookAroundGaze()
+    assert yaw[2] == pytest.approx(around.centre_yaw + around.amplitude * np.sin(2 * np.pi * 2.0 / around.period))
+    assert yaw[3] == 0.0 and pitch[3] == pytest.approx(np.radians(15.0)) and pitch[4] == pitch[3]
+
+
+def test_schedules_validate_from_mappings_and_name_bad_fields():
+    schedule = TypeAdapter(GazeSequence).validate_python({"segments": [
+        {"duration": 5.0, "gaze": {"kind": "read", "display_drop": 0.2}},
+        {"duration": 1.0, "gaze": {"kind": "fixed", "yaw": 3.14159}}]})
+    assert schedule.gaze(np.array([6.0]))[0][0] == pytest.approx(3.14159)
+    with pytest.raises(ValidationError, match="line_duration"):
+        ReadingGaze(line_duration=0.0)
+    with pytest.raises(ValidationError, match="gaze"):
+        TypeAdapter(GazeSequence).validate_python({"segments": [{"duration": 1.0, "gaze": {"kind": "nap"}}]})
