@@ -96,7 +96,7 @@ class VehicleNormals:
 
     @property
     def generators(self) -> tuple[np.random.Generator, ...]:
-        """The vehicles' Generators (read-only view of the list; values already buffered are not in them)."""
+        """The vehicles' Generators, in vehicle order (values already buffered have been taken from them)."""
         return tuple(self._generators)
 
     def draw(self, shape_per_vehicle: tuple[int, ...] | int) -> np.ndarray:
