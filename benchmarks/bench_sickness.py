@@ -3,7 +3,9 @@
 Prints the median wall time (µs) per 0.1-s policy step, over repeats, for the 6-DOF SVC meter at
 N = 256 vehicles × 4 occupants with 20 physics samples per step (dt = 5 ms): numba kernel and the numpy
 reference path, and their ratio; and for the occupant-point kinematics that feed it (seat, backrest and
-floor point of each occupant, the same 20 substeps). Run: ``.venv/bin/python benchmarks/bench_sickness.py``.
+floor point of each occupant, the same 20 substeps); and for the Salter vision meter (saloon eye cameras with cached
+shares, anticipation and the SalterMeter) on a drive along a gentle curve. Run:
+``.venv/bin/python benchmarks/bench_sickness.py``.
 """
 
 from __future__ import annotations
@@ -12,7 +14,10 @@ import argparse
 import time
 
 import numpy as np
+from kinetosis.envs.occupants.cabin import load_cabin
+from kinetosis.envs.occupants.camera import EyeCamera, VehiclePose
 from kinetosis.envs.occupants.points import OccupantPoint, OccupantPoints, occupant_motion
+from kinetosis.envs.sickness.salter import SalterMeter, load_salter_weights
 from kinetosis.envs.sickness.svc import SVCMeter, load_svc_parameters
 from kinetosis.envs.vehicles.protocol import ChassisOutputs
 
@@ -55,6 +60,45 @@ def median_kinematics_us(n_vehicles: int, n_occupants: int, n_samples: int, repe
     return 1e6 * float(np.median(times))
 
 
+def median_vision_us(n_vehicles: int, n_samples: int, dt: float, steps: int) -> tuple[float, float, float, float]:
+    """Median µs per 0.1-s step of the Salter vision part: shares + anticipation, and the SalterMeter update.
+
+    N saloons drive a 300 m radius arc at 25 km/h from the route start, with small roll/pitch/heave motion and the
+    four occupants reading (gaze down, line sweeps). Returns (vision µs, meter µs, cache hit rate, cold-step µs).
+    """
+    rng = np.random.default_rng(2)
+    cabin = load_cabin("saloon")
+    camera = EyeCamera(cabin)
+    seats = np.arange(len(cabin.seats))
+    meter = SalterMeter(load_salter_weights("salter_original"), (n_vehicles, seats.size), 1.0 / dt)
+    step_time, speed, radius = n_samples * dt, 25.0 / 3.6, 300.0
+    offsets = rng.uniform(0.0, 50.0, n_vehicles)
+    vision_times, meter_times, cold = [], [], 0.0
+    for step in range(steps):
+        arc = (offsets + speed * step * step_time) / radius
+        t = step * step_time
+        pose = VehiclePose(x=radius * np.sin(arc), y=radius * (1 - np.cos(arc)), heading=arc,
+                           roll=0.01 * np.sin(1.3 * t + offsets), pitch=0.005 * np.sin(2.1 * t + offsets),
+                           cog_height=0.52 + 0.01 * np.sin(7.0 * t + offsets))
+        yaw = np.broadcast_to(0.14 * (1 - 2 * ((t % 3.0) / 3.0)), (n_vehicles, seats.size))
+        pitch = np.full((n_vehicles, seats.size), 0.66)
+        preview = np.stack([radius * np.sin(arc + 40 / radius), radius * (1 - np.cos(arc + 40 / radius)),
+                            np.zeros(n_vehicles)], -1)
+        start = time.perf_counter()
+        shares = camera.shares(seats, yaw, pitch, pose)
+        anticipation = camera.anticipation(seats, yaw, pitch, pose, preview)
+        middle = time.perf_counter()
+        meter.update(rng.standard_normal((n_vehicles, seats.size, n_samples, 3)), shares, anticipation)
+        end = time.perf_counter()
+        if step == 0:
+            cold = 1e6 * (middle - start)
+        else:
+            vision_times.append(middle - start)
+            meter_times.append(end - middle)
+    hit_rate = camera.cache_hits / max(1, camera.cache_hits + camera.cache_misses)
+    return 1e6 * float(np.median(vision_times)), 1e6 * float(np.median(meter_times)), hit_rate, cold
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--vehicles", type=int, default=256)
@@ -62,6 +106,7 @@ def main() -> None:
     parser.add_argument("--samples", type=int, default=20, help="physics samples per policy step")
     parser.add_argument("--dt", type=float, default=0.005, help="physics sample step [s]")
     parser.add_argument("--repeats", type=int, default=50)
+    parser.add_argument("--vision-steps", type=int, default=300, help="policy steps of the vision benchmark")
     args = parser.parse_args()
 
     rng = np.random.default_rng(0)
@@ -82,6 +127,13 @@ def main() -> None:
     kinematics = median_kinematics_us(args.vehicles, args.occupants, args.samples, args.repeats)
     print(f"occupant_motion, {args.vehicles} vehicles x {3 * args.occupants} points x {args.samples} substeps: "
           f"{kinematics:10.1f} us/step")
+    vision, salter, hit_rate, cold = median_vision_us(args.vehicles, args.samples, args.dt, args.vision_steps)
+    members = args.vehicles * 4
+    print(f"Salter vision, {args.vehicles} saloons x 4 occupants, {args.vision_steps} steps (64x48 px, 43 deg):")
+    print(f"  shares + anticipation: {vision:10.1f} us/step  ({vision / args.vehicles:.2f} us per vehicle; "
+          f"cache hit rate {100 * hit_rate:.1f} %; first, cold step {cold / 1e3:.0f} ms)")
+    print(f"  SalterMeter update   : {salter:10.1f} us/step  ({1e3 * salter / (members * args.samples):.1f} ns "
+          f"per occupant-sample)")
 
 
 if __name__ == "__main__":
