@@ -62,6 +62,10 @@ GRAVITY = 9.81  # m/s², as the chassis models use
 
 TERMINATION_REASONS = ("", "route_end", "lane_departure", "wheel_lift_off", "rollover", "physics_blowup")
 """Codes of ``info["termination_reason"]``; index 0 means the episode goes on."""
+DEFAULT_STEERING_PREVIEW = 25.0
+"""Default pure-pursuit preview distance L_p of the driver model [m] (one preview spacing)."""
+OBSERVATION_BOUND = 1000.0
+"""Bound of every scaled observation component (the observation space is the box ±this)."""
 _FAILURES = np.array([False, False, True, True, True, True])
 
 
@@ -95,6 +99,8 @@ class TerminationConfig(FrozenModel):
     lane_margin: PositiveFloat = Field(1.5, description="|e_y| beyond which the vehicle has left its lane [m]")
     rollover_roll: PositiveFloat = Field(0.15, description="sprung-body roll angle treated as rollover [rad]")
     max_abs_state: PositiveFloat = Field(1e6, description="any |state| beyond this is a physics blow-up")
+    max_speed: PositiveFloat = Field(100.0, le=1000.0, description="|v_x| beyond this is a physics blow-up [m/s]; "
+                                     "the road is evaluated in chunks that allow up to 1280 m/s")
 
 
 class ScenarioConfig(FrozenModel):
@@ -239,7 +245,9 @@ class DriveSimulation:
         storm = load_storm(config.storm)
         self.storm = storm
         wheelbase = float(self.vehicle.axle_x[0] - self.vehicle.axle_x[-1])
-        driver_params = config.driver or DriverParams(wheelbase=wheelbase)
+        # a 25-m steering preview: the coach's 40 m (rounded up to 50 m on the 25-m grid) cuts clothoid entries
+        # so far inside that the car left its lane on salter_provocation and the bus drifted 1.2 m on the bridge
+        driver_params = config.driver or DriverParams(wheelbase=wheelbase, preview_distance=DEFAULT_STEERING_PREVIEW)
         self.driver = Driver(driver_params, config.preview_spacing, config.preview_points)
         self._preview_offsets = config.preview_spacing * np.arange(config.preview_points)
 
@@ -311,9 +319,9 @@ class DriveSimulation:
         self.wind_observation = (np.zeros(n), np.zeros(n))
         self.road = RoadProfile(self.route, n, float(self.vehicle.track_width[0]), seed=list(range(n)),
                                 common_profile=self.config.road_seed_common)
-        wind_rng = np.random.default_rng(0)
-        self.wind = WindModel(self.storm, n, self.dt, wind_rng) if self.config.wind else None
-        self.deck = (DeckMotionGenerator(self._bridge, self.storm, n, self.dt, np.random.default_rng(0))
+        # placeholder streams until the first reset gives every vehicle its own (per-vehicle, batch-independent)
+        self.wind = WindModel(self.storm, n, self.dt, seed=0) if self.config.wind else None
+        self.deck = (DeckMotionGenerator(self._bridge, self.storm, n, self.dt, seed=0)
                      if self._bridge is not None else None)
 
     # ------------------------------------------------------------------ reset
@@ -345,9 +353,9 @@ class DriveSimulation:
             self.msdv_meter.reset(mask)
             self.comfort_meter.reset(mask)
             if self.wind is not None:
-                self.wind.reset(mask)
+                self.wind.reset(mask, [child[1] for child in children])
             if self.deck is not None:
-                self.deck.reset(mask)
+                self.deck.reset(mask, [child[2] for child in children])
         return self.observation()
 
     # ------------------------------------------------------------------ step
@@ -373,7 +381,8 @@ class DriveSimulation:
         accel_command = np.where(action[:, 0] >= 0, config.accel_max, config.decel_max) * action[:, 0]
         regen_share = (0.5 * (action[:, names.index("regen_share")] + 1.0)
                        if "regen_share" in names else None)
-        s_before = s.copy()
+        frame_before = self.frame.copy()
+        s_before = frame_before[:, 0]
         energy_before = self.net_energy()
         result = self._advance(accel_command, steer, regen_share, here)
         self.steps += 1
@@ -394,12 +403,38 @@ class DriveSimulation:
             "speed_excess": result["speed_excess"],
             "terminal": np.zeros(n),
         }
-        reason = self._termination(result)
+        reason = self._termination(result, terms)
+        blowup = reason == TERMINATION_REASONS.index("physics_blowup")
+        for value in terms.values():  # a diverged vehicle's terms mean nothing; its penalty is the terminal term
+            value[blowup] = 0.0
+        self.frame[blowup] = frame_before[blowup]
         terms["terminal"] = _FAILURES[reason].astype(np.float64)
         reward, terms = compute_reward(terms, config.reward)
         terminated = reason > 0
         truncated = ~terminated & (self.time >= self.total_seconds_cap - 1e-9)
-        return StepResult(self.observation(), reward, terminated, truncated, reason, terms)
+        observation = self.observation()
+        observation[blowup] = 0.0  # its meters hold non-finite values until the reset
+        return StepResult(observation, reward, terminated, truncated, reason, terms)
+
+    def baseline_action(self) -> np.ndarray:
+        """The speed-limit driver's action (N, A) for the coming step: its acceleration command as action 0.
+
+        The driver's look-ahead speed profile and PI loop (:meth:`Driver.target_speed`,
+        :meth:`Driver.acceleration`) set the acceleration; the steering correction is 0 (the driver model
+        steers anyway) and the regen share +1 (the motor brakes as much as its limits allow). Advances the
+        driver's speed-loop state: call once per :meth:`step`.
+        """
+        config = self.config
+        speed = self.chassis_state[:, self.speed_column]
+        ahead = self.route.query(self.frame[:, :1] + self._preview_offsets)
+        target, braking_ahead = self.driver.target_speed(ahead.curvature, ahead.speed_limit)
+        self.driver_state, command = self.driver.acceleration(self.driver_state, speed, target, braking_ahead,
+                                                              config.policy_dt)
+        action = np.zeros((self.n, len(ACTION_NAMES[config.action_mode])))
+        action[:, 0] = np.clip(command / np.where(command >= 0, config.accel_max, config.decel_max), -1.0, 1.0)
+        if config.action_mode == "speed+steer+regen":
+            action[:, 2] = 1.0
+        return action
 
     @property
     def speed_column(self) -> int:
@@ -503,8 +538,10 @@ class DriveSimulation:
         if outputs is None:
             static = getattr(self.vehicle, "static_wheel_loads", None)
             loads = np.broadcast_to(static, (self.n, self.vehicle.n_wheels))
-        else:
+        else:  # a vehicle restarted after a blow-up has no finite last loads: take the static ones
+            static = np.broadcast_to(getattr(self.vehicle, "static_wheel_loads", 0.0), (self.n, self.vehicle.n_wheels))
             loads = outputs.wheel_loads[:, -1]
+            loads = np.where(np.isfinite(loads), loads, static)
         per_axle = loads.reshape(self.n, self.vehicle.n_axles, -1).sum(axis=2)
         return (per_axle * (shares > 0)).sum(axis=1)
 
@@ -552,20 +589,31 @@ class DriveSimulation:
         table = table.reshape(n, k, self.n_occupants, len(_SURFACES), 6)
         return np.moveaxis(table, 1, -1)
 
-    def _termination(self, result) -> np.ndarray:
+    def _termination(self, result, terms: dict[str, np.ndarray]) -> np.ndarray:
         config = self.config.termination
         outputs = result["outputs"]
         reason = np.zeros(self.n, dtype=np.int64)
-        blowup = ~np.all(np.isfinite(self.chassis_state), axis=1) | np.any(
-            np.abs(self.chassis_state) > config.max_abs_state, axis=1)
+        finite_terms = np.all(np.isfinite(np.stack(list(terms.values()), axis=1)), axis=1)
+        # |x| > bound is False for NaN, so non-finite states are caught by the isfinite test
+        blowup = (~np.all(np.isfinite(self.chassis_state), axis=1) | ~finite_terms
+                  | np.any(np.abs(self.chassis_state) > config.max_abs_state, axis=1)
+                  | (np.abs(self.chassis_state[:, self.speed_column]) > config.max_speed))
         reason[self.frame[:, 0] >= self.route.length - 1e-6] = TERMINATION_REASONS.index("route_end")
         reason[np.abs(self.frame[:, 1]) > config.lane_margin] = TERMINATION_REASONS.index("lane_departure")
         reason[np.any(outputs.wheel_loads <= 0.0, axis=(1, 2))] = TERMINATION_REASONS.index("wheel_lift_off")
         reason[np.any(np.abs(outputs.roll) > config.rollover_roll, axis=1)] = TERMINATION_REASONS.index("rollover")
         reason[blowup] = TERMINATION_REASONS.index("physics_blowup")
-        if blowup.any():  # keep the arrays finite for the observation; the episode ends here
-            self.chassis_state[blowup] = 0.0
+        if blowup.any():  # the episode ends here; restart the vehicle's physics so further steps stay defined
+            self._restart_physics(blowup)
         return reason
+
+    def _restart_physics(self, mask: np.ndarray) -> None:
+        """Chassis at its initial state, powertrain and meters fresh, for the vehicles in ``mask`` (a blow-up)."""
+        self.chassis_state[mask] = self.vehicle.initial_state(self.n, self.config.initial_speed_kmh * KMH)[mask]
+        self.powertrain_state = self.powertrain.reset(self.powertrain_state, mask)
+        self.msdv_meter.reset(mask)
+        self.comfort_meter.reset(mask)
+        self.last_accel[mask] = 0.0
 
     # ------------------------------------------------------------------ observation
     def observation_layout(self) -> tuple[ObservationField, ...]:
@@ -617,11 +665,16 @@ class DriveSimulation:
         }
 
     def observation(self) -> np.ndarray:
-        """The (N, D) float32 observation: every field of :meth:`observation_layout` divided by its scale."""
+        """The (N, D) float32 observation: every field of :meth:`observation_layout` divided by its scale.
+
+        Scaled values are clipped to ±:data:`OBSERVATION_BOUND` (the observation space's bounds), which
+        ordinary driving never reaches.
+        """
         values = self.observation_values()
         columns = [np.asarray(values[f.name], dtype=np.float64).reshape(self.n, f.width) / f.scale
                    for f in self.observation_layout()]
-        return np.concatenate(columns, axis=1).astype(np.float32)
+        observation = np.concatenate(columns, axis=1)
+        return np.clip(observation, -OBSERVATION_BOUND, OBSERVATION_BOUND).astype(np.float32)
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,14 @@ import gymnasium as gym
 import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from kinetosis.envs.config import ConfigError, validate_mapping
-from kinetosis.envs.drive import ACTION_NAMES, TERMINATION_REASONS, DriveSimulation, ScenarioConfig, load_scenario
+from kinetosis.envs.drive import (
+    ACTION_NAMES,
+    OBSERVATION_BOUND,
+    TERMINATION_REASONS,
+    DriveSimulation,
+    ScenarioConfig,
+    load_scenario,
+)
 from kinetosis.envs.vehicles.powertrain import STATE_INDEX as POWERTRAIN_STATE
 
 
@@ -49,9 +56,9 @@ def action_space(config: ScenarioConfig) -> gym.spaces.Box:
 
 
 def observation_space(simulation: DriveSimulation) -> gym.spaces.Box:
-    """Unbounded float32 box of the simulation's observation width."""
+    """Float32 box ±OBSERVATION_BOUND of the simulation's observation width (scaled values are clipped to it)."""
     width = sum(field.width for field in simulation.observation_layout())
-    return gym.spaces.Box(-np.inf, np.inf, shape=(width,), dtype=np.float32)
+    return gym.spaces.Box(-OBSERVATION_BOUND, OBSERVATION_BOUND, shape=(width,), dtype=np.float32)
 
 
 def batch_info(simulation: DriveSimulation, reason: np.ndarray | None, terms: dict[str, np.ndarray] | None,
@@ -242,7 +249,8 @@ def make_vector_env(default: ScenarioConfig):
                            **overrides: Any) -> DriveVectorEnv:
         config = build_scenario(scenario, default, **overrides)
         if max_episode_steps is not None:  # the registered TimeLimit, applied by the batch itself
-            config = build_scenario(config, default, max_episode_seconds=max_episode_steps * config.policy_dt)
+            cap = min(config.max_episode_seconds, max_episode_steps * config.policy_dt)
+            config = build_scenario(config, default, max_episode_seconds=cap)
         return DriveVectorEnv(config, num_envs, record_signals)
 
     return vector_entry_point

@@ -70,8 +70,9 @@ class DriveSB3VecEnv(VecEnv):
         """Nothing to release (no subprocesses)."""
 
     def get_attr(self, attr_name: str, indices=None) -> list[Any]:
-        """The simulation's attribute, once per selected sub-environment."""
-        return [getattr(self.simulation, attr_name) for _ in self._get_indices(indices)]
+        """The simulation's attribute (``render_mode``: None), once per selected sub-environment."""
+        value = None if attr_name == "render_mode" else getattr(self.simulation, attr_name)
+        return [value for _ in self._get_indices(indices)]
 
     def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
         """Attributes are shared by the whole batch: set on the simulation."""
