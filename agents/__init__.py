@@ -1,1 +1,32 @@
 """kinetosis.agents: baseline controllers and thin stable-baselines3 factories behind one Controller protocol."""
+
+from kinetosis.agents.controllers import (
+    BASELINES,
+    ActionMap,
+    ConstantSpeed,
+    Controller,
+    ObservationReader,
+    PreviewDriver,
+    SB3Policy,
+    lateral_jerk_speed,
+    load_baselines,
+    make_baseline,
+)
+from kinetosis.agents.search import Episodes, SpeedSearch, best_constant_speed, run_episodes
+
+__all__ = [
+    "BASELINES",
+    "ActionMap",
+    "ConstantSpeed",
+    "Controller",
+    "Episodes",
+    "ObservationReader",
+    "PreviewDriver",
+    "SB3Policy",
+    "SpeedSearch",
+    "best_constant_speed",
+    "lateral_jerk_speed",
+    "load_baselines",
+    "make_baseline",
+    "run_episodes",
+]
