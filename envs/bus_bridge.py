@@ -7,7 +7,7 @@ occupants on sprung seats; ``configs/vehicles/bus_intercity.yaml``) drives the `
 route: a 1.5 km approach, the ≈ 5 km curved floating bridge and a 1.5 km exit. Wind (mean, N400
 turbulence along the path, aerodynamic loads from ``configs/aero/coach.yaml``), the moving bridge
 deck (vertical, lateral and roll modes per storm) and an ISO 8608 road excite it. The policy sets
-the speed profile; the baseline driver model steers (a 40 m preview path follower). Occupants'
+the speed profile; the baseline driver model steers (a 25 m preview pure-pursuit path follower). Occupants'
 ISO 2631-1 weighted accelerations are metered at every 5 ms physics sample.
 
 ## Action Space
@@ -47,7 +47,14 @@ physical value divided by the scale:
 ``reward = Σ_i w_i · term_i`` (``kinetosis.envs.reward``); every term is in ``info["reward_terms"]``:
 progress (km), time (s), msdv (ΔMSDV², m²/s³, aggregated over occupants by ``occupant_rule``), comfort
 (Δ∫a_v² dt, m²/s³), lane (∫e_y² dt), energy (net MJ), speed_excess (∫max(v − v_limit, 0)² dt) and terminal
-(1 on a failure). Weights are the ``reward`` field of the scenario (``RewardWeights``).
+(1 on a failure). Weights are the ``reward`` field of the scenario (``RewardWeights``); a ``reward``
+mapping overrides only the weights it names.
+
+Default weights: progress +1, time −0.02, msdv −3, comfort −0.01, lane −0.4, energy −0.2 (diesel fuel
+energy), speed_excess −10, terminal −100, occupants' worst. They make each term's episode sum about the
+progress gain for the speed-limit driver, whose measured sums (seed 0) are: progress 8.50 km, time 383 s,
+msdv 2.97 m²/s³, comfort 639 m²/s³, lane 19.5 m² s, energy 48.2 MJ, speed_excess 0.90 m²/s
+(``benchmarks/bench_envs.py --reward-sums``; the method is in ``kinetosis.envs.reward``).
 
 ## Starting State
 

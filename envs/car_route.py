@@ -34,6 +34,12 @@ As BusBridge: ``Σ w_i · term_i`` over progress, time, msdv (here Wf on seat x,
 comfort (ISO 2631-1 total value, 12 seated axes), lane, net energy (MJ; regeneration makes it
 negative), speed excess and terminal penalties; every term in ``info["reward_terms"]``.
 
+Default weights (``CAR_REWARD_WEIGHTS``): progress +1, time −0.01, msdv −0.1, comfort −0.02, lane −3,
+energy −3 (battery energy), speed_excess −1, terminal −100, occupants' worst; each term's episode sum is
+then about the progress gain for the speed-limit driver, whose measured sums (seed 0) are: progress
+2.45 km, time 231 s, msdv 20.3 m²/s³, comfort 129 m²/s³, lane 0.78 m² s, energy 0.78 MJ, speed_excess
+2.2 m²/s (``benchmarks/bench_envs.py --reward-sums``).
+
 ## Starting State
 
 On the lane centre at the route start at ``initial_speed_kmh`` (40 km/h, as Salter et al.'s provocation
@@ -63,6 +69,10 @@ from typing import Any
 import gymnasium as gym
 from kinetosis.envs.drive import OccupantConfig, ScenarioConfig
 from kinetosis.envs.drive_env import DriveEpisode, build_scenario, check_render_mode, make_vector_env
+from kinetosis.envs.reward import RewardWeights
+
+CAR_REWARD_WEIGHTS = RewardWeights(time=-0.01, msdv=-0.1, comfort=-0.02, lane=-3.0, energy=-3.0, speed_excess=-1.0)
+"""The car's default weights, calibrated on the speed-limit driver's episode sums (``kinetosis.envs.reward``)."""
 
 DEFAULT_SCENARIO = ScenarioConfig(
     vehicle="car_saloon",
@@ -82,6 +92,7 @@ DEFAULT_SCENARIO = ScenarioConfig(
     initial_speed_kmh=40.0,
     msdv_axes=("x", "y", "z"),
     comfort_preset="iso_comfort",
+    reward=CAR_REWARD_WEIGHTS,
 )
 """The car defaults: the Jaguar-XE-like saloon with the I-PACE-like powertrain on ``salter_provocation``."""
 

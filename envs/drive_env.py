@@ -34,7 +34,8 @@ from kinetosis.envs.vehicles.powertrain import STATE_INDEX as POWERTRAIN_STATE
 def build_scenario(base: ScenarioConfig | str | None, default: ScenarioConfig, **overrides: Any) -> ScenarioConfig:
     """A scenario from ``base`` (a config, a scenario name/path, or None for ``default``) with field overrides.
 
-    Overrides are validated like a YAML file: a misspelled field name or a bad value raises
+    A mapping given for a nested model (``reward``, ``termination``, ``driver``) changes only the fields it
+    names. Overrides are validated like a YAML file: a misspelled field name or a bad value raises
     :class:`~kinetosis.envs.config.ConfigError` naming it.
     """
     if base is None:
@@ -46,7 +47,14 @@ def build_scenario(base: ScenarioConfig | str | None, default: ScenarioConfig, *
     given = {key: value for key, value in overrides.items() if value is not None}
     if not given:
         return scenario
-    return validate_mapping(ScenarioConfig, {**scenario.model_dump(), **given}, "scenario overrides")
+    merged = scenario.model_dump()
+    for key, value in given.items():
+        # a mapping for a nested model (reward, termination, driver) overrides only the fields it names
+        if isinstance(value, dict) and isinstance(merged.get(key), dict):
+            merged[key] = {**merged[key], **value}
+        else:
+            merged[key] = value
+    return validate_mapping(ScenarioConfig, merged, "scenario overrides")
 
 
 def action_space(config: ScenarioConfig) -> gym.spaces.Box:

@@ -1,0 +1,146 @@
+"""Policy steps per second of the kinetosis envs (0.1-s policy step, 5-ms physics step) beside highway-env.
+
+Cases: each registered env as a single env (``gym.make``; steps/s), as the native vector env at N = 64 and
+N = 256 (``gym.make_vec``; env-steps/s = N × batch steps/s), and highway-env's ``highway-fast-v0`` single env
+measured in the same run (its policy step is 1 s of simulated time at 5 Hz physics, so per simulated second
+it is 10× cheaper than it looks here). Actions are zeros (the speed held by the powertrain, the driver
+steering); episodes that end are reset outside the timed region. Medians over repeats. The process is pinned
+to one CPU core and BLAS to one thread, since the targets are per core; on a shared machine the figures
+scatter by ±20 % between runs, so compare ratios within one run.
+
+Targets (issue 5): single ≥ 2,000 steps/s; vector N = 256 ≥ 50,000 env-steps/s.
+
+``--reward-sums`` instead drives one episode of each env with the speed-limit driver (seed 0) and prints each
+reward term's episode sum, raw and weighted: the measurement behind the default weights.
+
+Run: ``.venv/bin/python benchmarks/bench_envs.py [--steps 200] [--repeats 5] [--sizes 64 256] [--reward-sums]``
+"""
+
+from __future__ import annotations
+
+import os
+
+for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
+
+import argparse  # noqa: E402
+import statistics  # noqa: E402
+import time  # noqa: E402
+
+import gymnasium as gym  # noqa: E402
+import kinetosis.envs  # noqa: E402, F401  (registers the ids)
+import numpy as np  # noqa: E402
+
+ENV_IDS = ("kinetosis/BusBridge-v0", "kinetosis/CarRoute-v0")
+SINGLE_TARGET = 2_000.0  # steps/s
+VECTOR_TARGET = 50_000.0  # env-steps/s at N = 256
+
+
+def _single_rate(env: gym.Env, steps: int, repeats: int) -> float:
+    """Median steps/s of a single env over ``repeats`` timed runs of ``steps`` steps."""
+    action = np.zeros(env.action_space.shape, dtype=env.action_space.dtype)
+    env.reset(seed=0)
+    for _ in range(20):  # compile and warm caches
+        env.step(action)
+    rates = []
+    for _ in range(repeats):
+        elapsed = 0.0
+        for _ in range(steps):
+            start = time.perf_counter()
+            _, _, terminated, truncated, _ = env.step(action)
+            elapsed += time.perf_counter() - start
+            if terminated or truncated:
+                env.reset()
+        rates.append(steps / elapsed)
+    return statistics.median(rates)
+
+
+def _vector_rate(env_id: str, n_envs: int, steps: int, repeats: int) -> float:
+    """Median env-steps/s (N × batch steps/s) of the native vector env."""
+    env = gym.make_vec(env_id, num_envs=n_envs)
+    actions = np.zeros(env.action_space.shape, dtype=env.action_space.dtype)
+    env.reset(seed=0)
+    for _ in range(5):
+        env.step(actions)
+    rates = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(steps):
+            env.step(actions)
+        rates.append(n_envs * steps / (time.perf_counter() - start))
+    env.close()
+    return statistics.median(rates)
+
+
+def _highway_rate(steps: int, repeats: int) -> float | None:
+    try:
+        import highway_env
+    except ImportError:
+        return None
+    gym.register_envs(highway_env)
+    env = gym.make("highway-fast-v0")
+    action = 1  # IDLE of the discrete meta-actions
+    env.reset(seed=0)
+    rates = []
+    for _ in range(repeats):
+        elapsed = 0.0
+        for _ in range(steps):
+            start = time.perf_counter()
+            _, _, terminated, truncated, _ = env.step(action)
+            elapsed += time.perf_counter() - start
+            if terminated or truncated:
+                env.reset()
+        rates.append(steps / elapsed)
+    return statistics.median(rates)
+
+
+def _reward_sums(env_id: str) -> None:
+    """Print the speed-limit driver's episode sum of every reward term, raw and weighted."""
+    env = gym.make(env_id)
+    simulation = env.unwrapped.simulation
+    env.reset(seed=0)
+    sums: dict[str, float] = {}
+    while True:
+        _, _, terminated, truncated, info = env.step(simulation.baseline_action()[0].astype(np.float32))
+        for name, value in info["reward_terms"].items():
+            sums[name] = sums.get(name, 0.0) + value
+        if terminated or truncated:
+            break
+    weights = simulation.config.reward
+    print(f"{env_id}: {info['termination_reason'] or 'truncated'} after {info['position']:.0f} m")
+    for name, total in sums.items():
+        print(f"  {name:14s} sum {total:12.4g}   weight {getattr(weights, name):8.3g}   "
+              f"weighted {getattr(weights, name) * total:10.4g}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=200, help="policy steps per timed repeat")
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--sizes", type=int, nargs="+", default=[64, 256], help="vector env sizes N")
+    parser.add_argument("--reward-sums", action="store_true", help="print the baseline driver's reward-term sums")
+    args = parser.parse_args()
+    if args.reward_sums:
+        for env_id in ENV_IDS:
+            _reward_sums(env_id)
+        return
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+    print(f"{'case':44s} {'steps/s':>12s} {'target':>10s} {'ratio':>7s}")
+    highway = _highway_rate(args.steps, args.repeats)
+    if highway is not None:
+        print(f"{'highway-fast-v0 (single, 1-s policy step)':44s} {highway:12,.0f} {'':>10s} {'':>7s}")
+    for env_id in ENV_IDS:
+        single = _single_rate(gym.make(env_id), args.steps, args.repeats)
+        print(f"{env_id + ' single':44s} {single:12,.0f} {SINGLE_TARGET:10,.0f} {single / SINGLE_TARGET:7.2f}")
+        if highway is not None:
+            print(f"{'  ratio to highway-fast-v0':44s} {single / highway:12.2f}")
+        for n_envs in args.sizes:
+            rate = _vector_rate(env_id, n_envs, max(args.steps // 4, 10), args.repeats)
+            target = VECTOR_TARGET if n_envs == 256 else None
+            shown = f"{target:10,.0f} {rate / target:7.2f}" if target else f"{'':>10s} {'':>7s}"
+            print(f"{env_id + f' vector N={n_envs}':44s} {rate:12,.0f} {shown}")
+
+
+if __name__ == "__main__":
+    main()
