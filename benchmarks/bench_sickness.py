@@ -4,8 +4,9 @@ Prints the median wall time (µs) per 0.1-s policy step, over repeats, for the 6
 N = 256 vehicles × 4 occupants with 20 physics samples per step (dt = 5 ms): numba kernel and the numpy
 reference path, and their ratio; and for the occupant-point kinematics that feed it (seat, backrest and
 floor point of each occupant, the same 20 substeps); and for the Salter vision meter (saloon eye cameras with cached
-shares, anticipation and the SalterMeter) on a drive along a gentle curve. Run:
-``.venv/bin/python benchmarks/bench_sickness.py``.
+shares, anticipation and the SalterMeter) on a drive along a gentle curve, beside the cost of one
+``DriveSimulation.step`` of N saloons (car_saloon, 4 occupants, no wind) so the vision part's share of an env step
+is printed; the issue's budget is 20 %. Run: ``.venv/bin/python benchmarks/bench_sickness.py``.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import argparse
 import time
 
 import numpy as np
+from kinetosis.envs.drive import DriveSimulation, OccupantConfig, ScenarioConfig
 from kinetosis.envs.occupants.cabin import load_cabin
 from kinetosis.envs.occupants.camera import EyeCamera, VehiclePose
 from kinetosis.envs.occupants.points import OccupantPoint, OccupantPoints, occupant_motion
@@ -60,11 +62,15 @@ def median_kinematics_us(n_vehicles: int, n_occupants: int, n_samples: int, repe
     return 1e6 * float(np.median(times))
 
 
-def median_vision_us(n_vehicles: int, n_samples: int, dt: float, steps: int) -> tuple[float, float, float, float]:
-    """Median µs per 0.1-s step of the Salter vision part: shares + anticipation, and the SalterMeter update.
+def median_vision_us(n_vehicles: int, n_samples: int, dt: float, steps: int,
+                     refresh_every: int = 1) -> tuple[float, float, float, float]:
+    """µs per 0.1-s step of the Salter vision part: shares + anticipation, and the SalterMeter update.
 
     N saloons drive a 300 m radius arc at 25 km/h from the route start, with small roll/pitch/heave motion and the
-    four occupants reading (gaze down, line sweeps). Returns (vision µs, meter µs, cache hit rate, cold-step µs).
+    four occupants reading (gaze down, line sweeps). With ``refresh_every`` k > 1 the shares and anticipation are
+    recomputed every k-th step and held in between (the vision cost is then the mean over the steps after the first
+    fifth, not the median).
+    Returns (vision µs, meter µs (median), cache hit rate, cold-step µs).
     """
     rng = np.random.default_rng(2)
     cabin = load_cabin("saloon")
@@ -85,8 +91,9 @@ def median_vision_us(n_vehicles: int, n_samples: int, dt: float, steps: int) -> 
         preview = np.stack([radius * np.sin(arc + 40 / radius), radius * (1 - np.cos(arc + 40 / radius)),
                             np.zeros(n_vehicles)], -1)
         start = time.perf_counter()
-        shares = camera.shares(seats, yaw, pitch, pose)
-        anticipation = camera.anticipation(seats, yaw, pitch, pose, preview)
+        if step % refresh_every == 0:
+            shares = camera.shares(seats, yaw, pitch, pose)
+            anticipation = camera.anticipation(seats, yaw, pitch, pose, preview)
         middle = time.perf_counter()
         meter.update(rng.standard_normal((n_vehicles, seats.size, n_samples, 3)), shares, anticipation)
         end = time.perf_counter()
@@ -96,7 +103,26 @@ def median_vision_us(n_vehicles: int, n_samples: int, dt: float, steps: int) -> 
             vision_times.append(middle - start)
             meter_times.append(end - middle)
     hit_rate = camera.cache_hits / max(1, camera.cache_hits + camera.cache_misses)
-    return 1e6 * float(np.median(vision_times)), 1e6 * float(np.median(meter_times)), hit_rate, cold
+    steady = vision_times[len(vision_times) // 5:]  # after the first fifth, which fills the per-view ray tables
+    vision = np.median(vision_times) if refresh_every == 1 else np.mean(steady)
+    return 1e6 * float(vision), 1e6 * float(np.median(meter_times)), hit_rate, cold
+
+
+def median_drive_step_us(n_vehicles: int, steps: int) -> float:
+    """Median µs of one ``DriveSimulation.step`` of N saloons (4 occupants, no wind, slalom at 25 km/h)."""
+    scenario = ScenarioConfig(vehicle="car_saloon", powertrain="ev_saloon", aero="car", route="slalom_900s",
+                              storm="none", wind=False, deck_motion=False, initial_speed_kmh=25.0,
+                              occupants=tuple(OccupantConfig(name=f"seat {seat}", seat=seat) for seat in range(4)))
+    simulation = DriveSimulation(scenario, n_vehicles)
+    simulation.reset(np.ones(n_vehicles, dtype=bool), np.random.SeedSequence(0).spawn(n_vehicles))
+    action = np.zeros((n_vehicles, 1))
+    simulation.step(action)
+    times = []
+    for _ in range(steps):
+        start = time.perf_counter()
+        simulation.step(action)
+        times.append(time.perf_counter() - start)
+    return 1e6 * float(np.median(times))
 
 
 def main() -> None:
@@ -107,6 +133,8 @@ def main() -> None:
     parser.add_argument("--dt", type=float, default=0.005, help="physics sample step [s]")
     parser.add_argument("--repeats", type=int, default=50)
     parser.add_argument("--vision-steps", type=int, default=300, help="policy steps of the vision benchmark")
+    parser.add_argument("--vision-every", type=int, default=2, help="refresh interval of the held-vision row")
+    parser.add_argument("--drive-steps", type=int, default=30, help="timed DriveSimulation steps")
     args = parser.parse_args()
 
     rng = np.random.default_rng(0)
@@ -134,6 +162,13 @@ def main() -> None:
           f"cache hit rate {100 * hit_rate:.1f} %; first, cold step {cold / 1e3:.0f} ms)")
     print(f"  SalterMeter update   : {salter:10.1f} us/step  ({1e3 * salter / (members * args.samples):.1f} ns "
           f"per occupant-sample)")
+    held, _, _, _ = median_vision_us(args.vehicles, args.samples, args.dt, args.vision_steps, args.vision_every)
+    print(f"  vision refreshed every {args.vision_every} steps: {held:10.1f} us/step (mean)")
+    drive = median_drive_step_us(args.vehicles, args.drive_steps)
+    print(f"DriveSimulation.step, {args.vehicles} saloons x 4 occupants: {drive:10.1f} us/step "
+          f"({drive / args.vehicles:.1f} us per vehicle)")
+    print(f"  vision / env step: {100 * vision / drive:5.1f} %   (refreshed every {args.vision_every}: "
+          f"{100 * held / drive:5.1f} %; with the SalterMeter: {100 * (vision + salter) / drive:5.1f} %; budget 20 %)")
 
 
 if __name__ == "__main__":

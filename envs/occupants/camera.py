@@ -17,8 +17,10 @@ Caching. :meth:`EyeCamera.shares` quantises each occupant's view to a key — se
 roll and pitch, heading relative to the bearing from the wall's centre, distance from the centre and CoG height
 (steps in :class:`VisionQuantisation`); the world is symmetric about the centre, so these fix the image. The
 shares of a key are computed from the key's own (dequantised) pose, so a result never depends on what the cache
-held before. Keys live in a direct-mapped table (vectorised look-up, bounded memory); the cabin's obscuration
-mask, which depends only on (seat, gaze), is cached separately.
+held before. Keys live in a direct-mapped table (vectorised look-up, bounded memory). A missing key costs little:
+the pixels that see out of the cabin depend only on (seat, gaze) and are cached as body-frame directions; each is
+classified by its world elevation (one dot product with the world's up in the body frame), and only the rays within
+the horizon wall's thin elevation band (about 1° at 1 km) are cast against the wall exactly.
 """
 
 from __future__ import annotations
@@ -73,7 +75,10 @@ class VisionQuantisation(FrozenModel):
     Attributes
     ----------
     gaze : float
-        Gaze yaw and pitch step [rad].
+        Gaze yaw and pitch step [rad]. Default 2° (3 pixels of the default 64 × 48, 43° image): a reading
+        sweep of ±8° then takes 9 keys per seat instead of 17; against :meth:`EyeCamera.shares_exact` on random
+        saloon and pod poses the shares move by 0.4–0.8 percentage points on average (1°: 0.1–0.4), at most
+        about 4.
     attitude : float
         Vehicle roll and pitch step [rad].
     bearing : float
@@ -84,7 +89,7 @@ class VisionQuantisation(FrozenModel):
         Step of the CoG height above the road [m].
     """
 
-    gaze: PositiveFloat = float(np.radians(1.0))
+    gaze: PositiveFloat = float(np.radians(2.0))
     attitude: PositiveFloat = float(np.radians(0.5))
     bearing: PositiveFloat = float(np.radians(1.0))
     distance: PositiveFloat = 10.0
@@ -215,7 +220,7 @@ class EyeCamera:
         self.rays = pixel_directions(camera)
         self.tan_half_width = float(np.tan(0.5 * camera.lens_angle))
         self.tan_half_height = self.tan_half_width * camera.height / camera.width
-        self._masks: dict[tuple[int, int, int], np.ndarray] = {}
+        self._open_ray_table: dict[tuple[int, int, int], np.ndarray] = {}
         self._slot_keys = np.full((cache_slots, _KEY_FIELDS), np.iinfo(np.int64).min, dtype=np.int64)
         self._slot_shares = np.zeros((cache_slots, len(SHARE_NAMES)))
         self._hash_multipliers = np.random.default_rng(2019).integers(1, 2**62, _KEY_FIELDS, dtype=np.int64) | 1
@@ -330,30 +335,66 @@ class EyeCamera:
         mixed = (keys * self._hash_multipliers).sum(axis=-1)  # int64 wrap-around is the intended mixing
         return ((mixed ^ (mixed >> 29)) & (self._slot_keys.shape[0] - 1)).astype(np.intp)
 
-    def _mask(self, seat: int, yaw_step: int, pitch_step: int) -> np.ndarray:
+    def _open_rays(self, seat: int, yaw_step: int, pitch_step: int) -> np.ndarray:
+        """Body-frame directions of the pixels that see out of the cabin for one quantised view, shape (P_open, 3)."""
         key = (seat, yaw_step, pitch_step)
-        if key not in self._masks:
+        if key not in self._open_ray_table:
             q = self.quantisation.gaze
-            self._masks[key] = self.obscuration_mask(seat, yaw_step * q, pitch_step * q)
-        return self._masks[key]
+            rotation = self.body_from_camera(seat, yaw_step * q, pitch_step * q)
+            body_rays = self.rays @ rotation.T
+            escapes = self.geometry.escapes(self.geometry.eye_points[seat], body_rays)
+            self._open_ray_table[key] = np.ascontiguousarray(body_rays[escapes])
+        return self._open_ray_table[key]
 
     def _compute_keys(self, keys: np.ndarray) -> np.ndarray:
-        """Shares of each key's dequantised view, shape (K, 4)."""
+        """Shares of each key's dequantised view, shape (K, 4).
+
+        Only the pixels that see out (:meth:`_open_rays`, cached per seat and gaze) are classified. A ray's world
+        elevation is e with sin e = d_body · u, u = Rᵀ e_z the world's up in the body frame (third row of R). The
+        horizon wall is met at a horizontal distance s ≥ D_min = |R_wall − r| (r: the eye's distance from the
+        wall centre), at height z_eye + s tan e, so a ray with tan e > |H − z_eye| / D_min is sky and one with
+        tan e < −z_eye / D_min is ground; only the rays in that thin band (about 1° at 1 km) go through the exact
+        :func:`classify_world`.
+        """
         q = self.quantisation
+        n_keys = keys.shape[0]
         seats = keys[:, 0].astype(np.intp)
-        gaze_yaw, gaze_pitch = keys[:, 1] * q.gaze, keys[:, 2] * q.gaze
-        pose = VehiclePose(x=keys[:, 6] * q.distance, y=np.zeros(keys.shape[0]), heading=keys[:, 5] * q.bearing,
+        pose = VehiclePose(x=keys[:, 6] * q.distance, y=np.zeros(n_keys), heading=keys[:, 5] * q.bearing,
                            roll=keys[:, 3] * q.attitude, pitch=keys[:, 4] * q.attitude,
                            cog_height=keys[:, 7] * q.height)
         views, view_of_key = np.unique(keys[:, :3], axis=0, return_inverse=True)  # distinct (seat, gaze)
-        masks = np.stack([self._mask(*view) for view in views.tolist()])[view_of_key.reshape(-1)]  # (K, P)
-        body_rays = np.einsum("kij,pj->kpi", self.body_from_camera(seats, gaze_yaw, gaze_pitch), self.rays)
-        world_from_body = pose.world_from_body()
+        view_rays = [self._open_rays(*view) for view in views.tolist()]
+        counts = np.array([rays.shape[0] for rays in view_rays], dtype=np.intp)[view_of_key.reshape(-1)]
+        table = np.concatenate(view_rays)
+        view_starts = np.concatenate([[0], np.cumsum([rays.shape[0] for rays in view_rays])[:-1]]).astype(np.intp)
+        key_of_ray = np.repeat(np.arange(n_keys), counts)  # rays of every key, one flat ragged array
+        key_starts = np.cumsum(counts) - counts
+        ray_index = view_starts[view_of_key.reshape(-1)][key_of_ray] + np.arange(key_of_ray.size) - key_starts[
+            key_of_ray]
+        body_rays = table[ray_index]
+
+        world_from_body = pose.world_from_body()  # (K, 3, 3)
+        up_in_body = world_from_body[:, 2, :]
         eye_world = np.einsum("kij,kj->ki", world_from_body, self.geometry.eye_points[seats])
         eye_world += np.stack([pose.x, pose.y, pose.cog_height], -1)
-        world_rays = np.einsum("kij,kpj->kpi", world_from_body, body_rays)
-        labels = np.where(masks, OBSCURATION, classify_world(eye_world[:, None, :], world_rays, self.world))
-        return _label_shares(labels)
+        eye_height = eye_world[:, 2]
+        nearest_wall = np.maximum(np.abs(self.world.wall_radius - np.hypot(eye_world[:, 0], eye_world[:, 1])),
+                                  1e-9 * self.world.wall_radius)
+        tan_low = -eye_height / nearest_wall * (1.0 + _BAND_MARGIN)
+        tan_high = np.abs(self.world.wall_height - eye_height) / nearest_wall * (1.0 + _BAND_MARGIN) + _BAND_MARGIN
+        sine = np.einsum("ri,ri->r", body_rays, up_in_body[key_of_ray])
+        sine_low = (tan_low / np.sqrt(1.0 + tan_low ** 2))[key_of_ray]
+        sine_high = (tan_high / np.sqrt(1.0 + tan_high ** 2))[key_of_ray]
+        labels = np.where(sine > sine_high, SKY, GROUND).astype(np.int8)
+        band = np.flatnonzero((sine >= sine_low) & (sine <= sine_high))
+        if band.size:
+            band_keys = key_of_ray[band]
+            world_rays = np.einsum("rij,rj->ri", world_from_body[band_keys], body_rays[band])
+            labels[band] = classify_world(eye_world[band_keys], world_rays, self.world)
+        per_key = np.bincount(key_of_ray * len(SHARE_NAMES) + labels, minlength=n_keys * len(SHARE_NAMES))
+        per_key = per_key.reshape(n_keys, len(SHARE_NAMES)).astype(np.float64)
+        per_key[:, OBSCURATION] = self.rays.shape[0] - counts
+        return 100.0 * per_key / self.rays.shape[0]
 
     def anticipation(self, seats, gaze_yaw, gaze_pitch, pose: VehiclePose, preview_world) -> np.ndarray:
         """Salter's anticipation An: 1 where the preview point is in the view frustum and not hidden by the cabin.
@@ -385,12 +426,17 @@ class EyeCamera:
         forward, left, up = np.moveaxis(np.einsum("nmji,nmj->nmi", body_from_camera, sight), -1, 0)
         in_view = (forward > 0.0) & (np.abs(left) <= forward * self.tan_half_width) & (
             np.abs(up) <= forward * self.tan_half_height)
-        visible = self.geometry.escapes(self.geometry.eye_points[seats], sight)
-        return (in_view & visible).astype(np.float64)
+        anticipation = np.zeros(shape)
+        looking = np.nonzero(in_view)  # cast only the sight lines inside the frustum
+        anticipation[looking] = self.geometry.escapes(self.geometry.eye_points[seats[looking]], sight[looking])
+        return anticipation
 
 
 _KEY_FIELDS = 8
 """Cache key: seat, gaze yaw, gaze pitch, roll, pitch, heading − bearing, distance, CoG height (all steps)."""
+
+_BAND_MARGIN = 1e-6
+"""Relative widening of the horizon band of :meth:`EyeCamera._compute_keys`, so rounding never moves a ray out."""
 
 
 def _label_shares(labels: np.ndarray) -> np.ndarray:
