@@ -1,0 +1,123 @@
+"""kinetosis evaluate: the ISO numbers of a baseline against the comfort library on the logged signals."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from kinetosis.agents.controllers import make_baseline
+from kinetosis.envs.comfort import metrics
+from kinetosis.envs.comfort.weighting import weight
+from kinetosis.envs.drive import load_scenario
+from kinetosis.envs.drive_env import DriveVectorEnv, build_scenario
+from kinetosis.training import reports
+from kinetosis.training.cli import main
+from kinetosis.training.evaluate import Limits, evaluate, evaluate_policy
+
+SECONDS = 12.0
+SEED = 21
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    return build_scenario("busbridge_1yr_speed", load_scenario("busbridge_1yr_speed"), max_episode_seconds=SECONDS)
+
+
+@pytest.fixture(scope="module")
+def logged(scenario):
+    """The occupant signals of one episode, logged independently of the evaluation code."""
+    env = DriveVectorEnv(scenario, 1, record_signals=True)
+    observation, _ = env.reset(seed=SEED)
+    controller = make_baseline("speed_limit", scenario)
+    controller.reset(1)
+    chunks, done, info = [], False, None
+    while not done:
+        observation, _, terminated, truncated, info = env.step(controller.act(observation))
+        chunks.append(info["occupant_signals"][0])
+        done = bool(terminated[0] or truncated[0])
+    return np.concatenate(chunks, axis=-1), info
+
+
+@pytest.fixture(scope="module")
+def evaluation(scenario):
+    return evaluate_policy("speed_limit", make_baseline("speed_limit", scenario), scenario, 1, SEED,
+                           Limits(msdv_z=1e-6))
+
+
+def test_baseline_reproduces_the_comfort_library_on_the_logged_signals(scenario, logged, evaluation):
+    signals, info = logged
+    fs = 1.0 / scenario.physics_dt
+    episode = evaluation.episodes[0]
+    assert episode["travel_time_s"] == pytest.approx(SECONDS)
+    assert signals.shape[-1] == round(SECONDS * fs)
+    factors = metrics.TOTAL_VALUE_PRESETS["iso_comfort"]
+    surfaces = {"seat": 0, "backrest": 1, "floor": 2}
+    components = {"x": 0, "y": 1, "z": 2, "roll": 3, "pitch": 4, "yaw": 5}
+    for m, occupant in enumerate(o.name for o in scenario.occupants):
+        result = episode["occupants"][occupant]
+        rms = {}
+        for axis, factor in factors.items():
+            surface, component = axis.split("_")
+            raw = signals[m, surfaces[surface], components[component]]
+            # the streaming IIR weighting from rest (another implementation than the report's FFT weighting)
+            a_w = weight(raw - raw.mean(), fs, factor.weighting, method="iir")
+            rms[axis] = float(metrics.rms(a_w))
+            assert result["rms"][axis] == pytest.approx(rms[axis], rel=0.03, abs=1e-4), (occupant, axis)
+            assert result["vdv"][axis] == pytest.approx(float(metrics.vdv(a_w, fs)), rel=0.03, abs=1e-4)
+        a_v = float(metrics.total_value(result["rms"], "iso_comfort"))  # ISO 2631-1 eq. 9 on the reported r.m.s.
+        assert result["total_value"] == pytest.approx(a_v, rel=1e-9)
+        assert result["total_value"] == pytest.approx(float(metrics.total_value(rms, "iso_comfort")), rel=0.03)
+        assert result["comfort_index"] == int(metrics.comfort_index(a_v))
+        # Wf from rest on the mean-removed seat axes (the report's convention: W(0) = 0, so the mean of a short
+        # record, e.g. a steady longitudinal acceleration, is not read as a step at the start)
+        seat = signals[m, 0, :3] - signals[m, 0, :3].mean(axis=-1, keepdims=True)
+        wf = [metrics.msdv(weight(seat[j], fs, "Wf", method="iir"), fs) for j in range(3)]
+        assert result["msdv_z"] == pytest.approx(float(wf[2]), rel=0.05)
+        assert result["msdv_horizontal"] == pytest.approx(math.hypot(wf[0], wf[1]), rel=0.05)
+        # the env's own streaming meter (bus scenario: msdv_axes = z) agrees with the report's MSDV_z
+        assert result["msdv_z"] == pytest.approx(float(info["msdv"][0][m]), rel=0.05)
+        # ISO 2631-1 Annex D: MSDV_z in m/s^1.5 times K_m = 1/3 gives the percentage who may vomit
+        assert result["vomiting_incidence_percent"] == pytest.approx(result["msdv_z"] / 3.0, rel=1e-12)
+    assert evaluation.checks == {"no_failures": True, "MSDV_z <= 1e-06": False}
+    assert not evaluation.passed
+
+
+def test_report_files_and_side_by_side(tmp_path, scenario):
+    out = tmp_path / "report"
+    results = evaluate(["baseline:speed_limit", "baseline:constant_speed:speed_kmh=50"], scenario, "short", 1,
+                       SEED, Limits(comfort_band="extremely uncomfortable"), out)
+    names = {p.name for p in out.iterdir()}
+    assert {"results.json", "results.csv", "report.md", "speed_profile.png", "msdv_accumulation.png",
+            "weighted_accelerations.png", "comfort_bands.png"} <= names
+    assert not [name for name in names if name.endswith(".tmp")]
+    document = json.loads((out / "results.json").read_text())
+    assert [p["label"] for p in document["policies"]] == [r.label for r in results]
+    rows = (out / "results.csv").read_text().splitlines()
+    assert len(rows) == 1 + 2 * len(scenario.occupants)
+    assert all(result.passed for result in results)
+
+
+def test_nothing_is_written_when_rendering_fails(tmp_path, scenario, monkeypatch):
+    def broken(results):
+        raise RuntimeError("renderer failed")
+
+    monkeypatch.setattr(reports, "comfort_bands_png", broken)
+    with pytest.raises(RuntimeError, match="renderer failed"):
+        evaluate(["baseline:speed_limit"], scenario, "short", 1, SEED, Limits(), tmp_path / "report")
+    assert not (tmp_path / "report").exists()
+
+
+def test_clear_errors(tmp_path, capsys):
+    assert main(["evaluate", str(tmp_path / "no_run"), "--out", str(tmp_path / "o")]) == 2
+    assert "no such folder" in capsys.readouterr().err
+    assert main(["evaluate", "baseline:speed_limit", "--scenario", "no_such_scenario"]) == 2
+    assert "scenarios 'no_such_scenario': not a file and not a shipped scenarios config" in capsys.readouterr().err
+    typo = tmp_path / "typo.yaml"
+    typo.write_text("route: bjornafjorden\nmax_episode_second: 10\n")
+    assert main(["evaluate", "baseline:speed_limit", "--scenario", str(typo)]) == 2
+    assert f"{typo}: max_episode_second: Extra inputs are not permitted" in capsys.readouterr().err
+    assert main(["evaluate", "baseline:no_such", "--scenario", "busbridge_1yr_speed"]) == 2
+    assert "unknown baseline 'no_such'" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()

@@ -1,0 +1,305 @@
+"""``kinetosis evaluate``: judge policies against ISO 2631-1, per occupant, on a scenario.
+
+A policy is a training run folder (``RUN`` or ``RUN:best``/``RUN:final``; its VecNormalize statistics are
+loaded and frozen) or ``baseline:NAME`` (``constant_speed``, ``speed_limit``, ``comfort``, ``regen_first``;
+``baseline:constant_speed:speed_kmh=70`` sets a parameter). Each runs K episodes with deterministic actions
+(episode k seeded ``seed + k``, the same roads, wind and deck motion for every policy). The occupant
+signals of every physics sample (``info["occupant_signals"]``) are analysed with the comfort library as a
+recorded drive (``kinetosis analyze``): per occupant the weighted r.m.s. of each axis, the total value
+and its Annex C comfort reactions, MTVV, VDV and crest factor, MSDV_z with the vomiting incidence, and the
+Wf MSDV of the horizontal seat axes; with travel time and energy (regenerated, net). Pass/fail against
+limits (a comfort reaction, an MSDV_z, an incidence) is judged on the worst occupant of the worst episode.
+Outputs in ``--out``: a terminal table, ``results.json``, ``results.csv`` and ``report.md`` with PNG plots;
+everything is computed and rendered before any file is written, each file through a rename.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import pickle
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from kinetosis.agents.controllers import BASELINES, Controller, SB3Policy, make_baseline
+from kinetosis.agents.sb3 import load_model
+from kinetosis.envs.comfort import metrics
+from kinetosis.envs.comfort.spectra import weight_rows
+from kinetosis.envs.config import ConfigError, FrozenModel
+from kinetosis.envs.drive import ScenarioConfig, load_scenario
+from kinetosis.envs.drive_env import DriveVectorEnv
+from kinetosis.training.analyze import DriveAnalysis, DriveRecord, analyze_drive
+from kinetosis.training.train import MODEL_FILE, NORMALIZATION_FILE, checkpoint_dirs, read_run_configs
+from pydantic import Field, NonNegativeFloat
+
+SURFACES = ("seat", "backrest", "floor")
+COMPONENTS = ("x", "y", "z", "roll", "pitch", "yaw")
+BAND_LABELS = tuple(label for label, _, _ in metrics.COMFORT_BANDS)
+
+
+class Limits(FrozenModel):
+    """Pass/fail limits, each judged on the worst occupant of the worst episode (None: not judged)."""
+
+    comfort_band: str | None = Field(None, description="the most severe Annex C reaction allowed, e.g. "
+                                     "'a little uncomfortable'")
+    msdv_z: NonNegativeFloat | None = Field(None, description="largest seat MSDV_z [m/s^1.5]")
+    incidence_percent: NonNegativeFloat | None = Field(None, description="largest vomiting incidence [%]")
+    allow_failures: bool = Field(False, description="accept lane departures, wheel lift-off, rollover")
+
+    def model_post_init(self, context: Any) -> None:
+        if self.comfort_band is not None and self.comfort_band not in BAND_LABELS:
+            raise ConfigError(f"comfort band limit {self.comfort_band!r}: choose one of {', '.join(BAND_LABELS)}")
+
+
+@dataclass
+class EpisodeRecord:
+    """One episode's log: occupant signals of every physics sample and the per-step vehicle state."""
+
+    seed: int
+    signals: np.ndarray  # (M, 3 surfaces, 6 components, T samples), float32
+    position: np.ndarray  # (steps,) [m]
+    speed: np.ndarray  # (steps,) [m/s]
+    travel_time: float  # [s]
+    reason: str
+    energy: dict[str, float]  # [J]
+    episode_return: float
+    msdv_meter: np.ndarray  # (M,) the env's streaming MSDV at the end [m/s^1.5]
+
+
+@dataclass
+class PolicyEvaluation:
+    """Everything measured for one policy."""
+
+    label: str
+    episodes: list[dict[str, Any]]  # per episode: travel, energy, per-occupant metrics
+    checks: dict[str, bool]
+    first_episode: EpisodeRecord
+    analyses: dict[str, DriveAnalysis] = field(default_factory=dict)  # occupant -> analysis of episode 0
+    seat_wf_z: dict[str, np.ndarray] = field(default_factory=dict)  # occupant -> Wf seat z, episode 0
+
+    @property
+    def passed(self) -> bool:
+        """Every check holds."""
+        return all(self.checks.values())
+
+
+def parse_policy(spec: str, scenario: ScenarioConfig) -> tuple[str, Controller]:
+    """A policy label and controller from ``baseline:NAME[:key=value,...]`` or ``RUN[:best|:final]``."""
+    if spec.startswith("baseline:"):
+        _, name, *rest = spec.split(":", 2)
+        if name not in BASELINES:
+            raise ConfigError(f"policy {spec!r}: unknown baseline {name!r}; choose one of {', '.join(BASELINES)}")
+        params = {}
+        for item in (rest[0].split(",") if rest else []):
+            key, sep, value = item.partition("=")
+            if not sep:
+                raise ConfigError(f"policy {spec!r}: parameter {item!r} must be key=value")
+            params[key] = float(value)
+        return spec, make_baseline(name, scenario, **params)
+    path, _, which = spec.rpartition(":") if not Path(spec).exists() and ":" in spec else (spec, "", "")
+    return spec, load_run_policy(Path(path), scenario, which or "final")
+
+
+def load_run_policy(run_dir: Path, scenario: ScenarioConfig, which: str = "final") -> SB3Policy:
+    """The trained model of a run folder with its frozen VecNormalize statistics.
+
+    ``which`` is ``final`` (falls back to the latest checkpoint of an unfinished run) or ``best``.
+    """
+    config, trained_on = read_run_configs(run_dir)
+    if which == "best":
+        folder, model_path = run_dir / "best", run_dir / "best" / "best_model.zip"
+    elif which == "final":
+        folder = run_dir / "final"
+        if not (folder / MODEL_FILE).is_file():
+            found = checkpoint_dirs(run_dir)
+            if not found:
+                raise ConfigError(f"run folder {run_dir}: no final model and no checkpoint")
+            folder = found[-1]
+        model_path = folder / MODEL_FILE
+    else:
+        raise ConfigError(f"policy {run_dir}:{which}: choose :final or :best")
+    if not model_path.is_file():
+        raise ConfigError(f"run folder {run_dir}: no {model_path.relative_to(run_dir)}")
+    if trained_on.action_mode != scenario.action_mode:
+        raise ConfigError(f"run {run_dir} was trained with action_mode {trained_on.action_mode!r}; the scenario has "
+                          f"{scenario.action_mode!r}")
+    normalization = None
+    if (folder / NORMALIZATION_FILE).is_file():
+        with (folder / NORMALIZATION_FILE).open("rb") as handle:
+            normalization = pickle.load(handle)  # a VecNormalize without its env: only normalize_obs is used
+        normalization.training = False
+    return SB3Policy(load_model(config.algo, model_path), normalization, deterministic=True, name=str(run_dir))
+
+
+def record_episodes(controller: Controller, scenario: ScenarioConfig, n_episodes: int, seed: int) -> list[
+        EpisodeRecord]:
+    """Run K episodes in one batch (episode k seeded ``seed + k``) and log each until it first ends."""
+    env = DriveVectorEnv(scenario, n_episodes, record_signals=True)
+    observation, _ = env.reset(seed=[seed + k for k in range(n_episodes)])
+    controller.reset(n_episodes)
+    running = np.ones(n_episodes, dtype=bool)
+    chunks: list[list[np.ndarray]] = [[] for _ in range(n_episodes)]
+    positions: list[list[float]] = [[] for _ in range(n_episodes)]
+    speeds: list[list[float]] = [[] for _ in range(n_episodes)]
+    returns = np.zeros(n_episodes)
+    records: list[EpisodeRecord | None] = [None] * n_episodes
+    while running.any():
+        action = controller.act(observation)
+        observation, reward, terminated, truncated, info = env.step(action)
+        for k in np.flatnonzero(running):
+            chunks[k].append(info["occupant_signals"][k].astype(np.float32))
+            positions[k].append(float(info["position"][k]))
+            speeds[k].append(float(info["speed"][k]))
+            returns[k] += reward[k]
+            if terminated[k] or truncated[k]:
+                running[k] = False
+                reason = str(info["termination_reason"][k]) or "time_limit"
+                records[k] = EpisodeRecord(
+                    seed=int(seed + k), signals=np.concatenate(chunks[k], axis=-1), position=np.array(positions[k]),
+                    speed=np.array(speeds[k]), travel_time=len(positions[k]) * scenario.policy_dt, reason=reason,
+                    energy={name: float(value[k]) for name, value in info["energy"].items()},
+                    episode_return=float(returns[k]), msdv_meter=np.array(info["msdv"][k]))
+                chunks[k] = []
+    env.close()
+    return records
+
+
+def occupant_analysis(signals: np.ndarray, fs: float, preset: str, source: str) -> DriveAnalysis:
+    """``kinetosis analyze`` of one occupant's signals (3 surfaces, 6 components, T) on the preset's axes."""
+    factors = metrics.resolve_preset(preset)
+    columns = {f"{surface}_{component}": signals[i, j].astype(np.float64)
+               for i, surface in enumerate(SURFACES) for j, component in enumerate(COMPONENTS)}
+    chosen = {axis: columns[axis] for axis in factors}
+    return analyze_drive(DriveRecord(source, fs, chosen, {axis: axis for axis in chosen}), preset=preset)
+
+
+def seat_wf(signals: np.ndarray, fs: float) -> np.ndarray:
+    """Wf-weighted seat x, y, z (3, T) [m/s²], weighted as ``analyze`` does (filter started from rest)."""
+    return weight_rows(signals[0, :3].astype(np.float64), fs, ("Wf",) * 3, start="at_rest")
+
+
+def occupant_metrics(analysis: DriveAnalysis, wf_xyz: np.ndarray, fs: float) -> dict[str, Any]:
+    """The per-occupant numbers of the report from its analysis and its Wf-weighted seat axes."""
+    report = analysis.report
+    axes = {f"{location}_{axis}": values for location, entry in report["locations"].items()
+            for axis, values in entry["axes"].items()}
+    msdv_x, msdv_y, msdv_z = (float(metrics.msdv(wf_xyz[i], fs)) for i in range(3))  # ISO 2631-1 Annex D, D.1
+    overall = report["overall"]
+    return {
+        "rms": {axis: values["rms"] for axis, values in axes.items()},
+        "mtvv": {axis: values["mtvv"] for axis, values in axes.items()},
+        "vdv": {axis: values["vdv"] for axis, values in axes.items()},
+        "crest_factor": {axis: values["crest_factor"] for axis, values in axes.items()},
+        "total_value": overall["total_value"],
+        "comfort_reactions": overall["comfort_reactions"],
+        "comfort_index": int(overall["comfort_index"]),
+        "msdv_z": msdv_z,
+        "vomiting_incidence_percent": float(metrics.vomiting_incidence(msdv_z)),  # ISO 2631-1 Annex D, eq. D.2
+        "msdv_x": msdv_x,
+        "msdv_y": msdv_y,
+        "msdv_horizontal": math.hypot(msdv_x, msdv_y),
+        "msdv_combined": math.sqrt(msdv_x**2 + msdv_y**2 + msdv_z**2),
+    }
+
+
+def evaluate_policy(label: str, controller: Controller, scenario: ScenarioConfig, n_episodes: int, seed: int,
+                    limits: Limits, preset: str = "iso_comfort") -> PolicyEvaluation:
+    """Run and analyse one policy (see the module docstring)."""
+    fs = 1.0 / scenario.physics_dt
+    names = tuple(occupant.name for occupant in scenario.occupants)
+    records = record_episodes(controller, scenario, n_episodes, seed)
+    episodes, analyses, seat_wf_z = [], {}, {}
+    for k, record in enumerate(records):
+        occupants = {}
+        for m, name in enumerate(names):
+            analysis = occupant_analysis(record.signals[m], fs, preset, f"{label} episode {k} {name}")
+            wf_xyz = seat_wf(record.signals[m], fs)
+            occupants[name] = occupant_metrics(analysis, wf_xyz, fs)
+            if k == 0:
+                analyses[name], seat_wf_z[name] = analysis, wf_xyz[2]
+        episodes.append({
+            "seed": record.seed, "reason": record.reason, "travel_time_s": record.travel_time,
+            "distance_m": float(record.position[-1]), "return": record.episode_return,
+            "energy_regenerated_MJ": record.energy["regenerated"] / 1e6, "energy_net_MJ": record.energy["net"] / 1e6,
+            "occupants": occupants,
+        })
+        record.signals = record.signals if k == 0 else np.empty(0, dtype=np.float32)
+    return PolicyEvaluation(label, episodes, judge(episodes, limits), records[0], analyses, seat_wf_z)
+
+
+def judge(episodes: Sequence[dict[str, Any]], limits: Limits) -> dict[str, bool]:
+    """Each configured limit against the worst occupant of the worst episode."""
+    every = [values for episode in episodes for values in episode["occupants"].values()]
+    checks = {}
+    if not limits.allow_failures:
+        checks["no_failures"] = all(episode["reason"] in ("route_end", "time_limit") for episode in episodes)
+    if limits.comfort_band is not None:
+        allowed = BAND_LABELS.index(limits.comfort_band)
+        checks[f"comfort <= {limits.comfort_band}"] = max(v["comfort_index"] for v in every) <= allowed
+    if limits.msdv_z is not None:
+        checks[f"MSDV_z <= {limits.msdv_z:g}"] = max(v["msdv_z"] for v in every) <= limits.msdv_z
+    if limits.incidence_percent is not None:
+        worst = max(v["vomiting_incidence_percent"] for v in every)
+        checks[f"incidence <= {limits.incidence_percent:g} %"] = worst <= limits.incidence_percent
+    return {name: bool(ok) for name, ok in checks.items()}
+
+
+def evaluate(policies: Sequence[str], scenario: ScenarioConfig, scenario_name: str, n_episodes: int, seed: int,
+             limits: Limits, out: Path, preset: str = "iso_comfort", plots: bool = True) -> list[PolicyEvaluation]:
+    """Evaluate every policy side by side and write the report into ``out`` (see the module docstring)."""
+    from kinetosis.training.reports import format_table, write_report
+
+    if n_episodes < 1:
+        raise ConfigError(f"--episodes must be >= 1, got {n_episodes}")
+    metrics.resolve_preset(preset)
+    controllers = [parse_policy(spec, scenario) for spec in policies]  # every policy loads before any runs
+    results = [evaluate_policy(label, controller, scenario, n_episodes, seed, limits, preset)
+               for label, controller in controllers]
+    write_report(results, scenario, scenario_name, n_episodes, seed, limits, preset, out, plots=plots)
+    print(format_table(results))
+    print(f"\nwrote results.json, results.csv, report.md to {out}")
+    return results
+
+
+def resolve_scenario(name: str | None, policies: Sequence[str]) -> tuple[ScenarioConfig, str]:
+    """The scenario given, else the first run folder's own scenario."""
+    if name is not None:
+        return load_scenario(name), name
+    for spec in policies:
+        if not spec.startswith("baseline:"):
+            run_dir = Path(spec if Path(spec).exists() else spec.rsplit(":", 1)[0])
+            return read_run_configs(run_dir)[1], f"{run_dir}/scenario.yaml"
+    raise ConfigError("give --scenario when every policy is a baseline")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``evaluate`` subcommand."""
+    parser = subparsers.add_parser(
+        "evaluate", prog="kinetosis evaluate", help="ISO 2631-1 evaluation of policies, per occupant",
+        description=__doc__.split("\n\n", 1)[1], formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("policies", nargs="+", metavar="POLICY", help="RUN[:best|:final] or baseline:NAME[:k=v,...]")
+    parser.add_argument("--scenario", help="scenario name (configs/scenarios) or YAML path (default: the run's own)")
+    parser.add_argument("--episodes", type=int, default=5, help="episodes per policy (default 5)")
+    parser.add_argument("--seed", type=int, default=1000, help="seed of episode 0 (default 1000)")
+    parser.add_argument("--out", type=Path, default=Path("evaluation"), help="output folder (default: evaluation/)")
+    parser.add_argument("--preset", choices=tuple(metrics.TOTAL_VALUE_PRESETS), default="iso_comfort",
+                        help="axes and multiplying factors of the total value (default: iso_comfort)")
+    parser.add_argument("--max-band", choices=BAND_LABELS, help="most severe comfort reaction allowed")
+    parser.add_argument("--max-msdv", type=float, help="largest seat MSDV_z allowed [m/s^1.5]")
+    parser.add_argument("--max-incidence", type=float, help="largest vomiting incidence allowed [%%]")
+    parser.add_argument("--allow-failures", action="store_true", help="do not fail on lane departure etc.")
+    parser.add_argument("--no-plots", action="store_true", help="report.md without PNG plots")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Evaluate; returns 0 if every policy passes its limits, 1 otherwise."""
+    limits = Limits(comfort_band=args.max_band, msdv_z=args.max_msdv, incidence_percent=args.max_incidence,
+                    allow_failures=args.allow_failures)
+    scenario, name = resolve_scenario(args.scenario, args.policies)
+    results = evaluate(args.policies, scenario, name, args.episodes, args.seed, limits, args.out, args.preset,
+                       plots=not args.no_plots)
+    return 0 if all(result.passed for result in results) else 1

@@ -1,0 +1,264 @@
+"""The evaluation report of ``kinetosis evaluate``: terminal table, results.json, results.csv, report.md and PNGs.
+
+Figures (matplotlib Agg, off-screen) show the first episode of every policy: the speed profile over the
+route against the speed limit, the worst occupant's frequency-weighted seat accelerations, each occupant's
+MSDV_z accumulation, and each occupant's total value against the ISO 2631-1 Annex C bands; and, per
+policy and occupant, the ``kinetosis analyze`` figure of that occupant's drive.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import re
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from kinetosis.envs.comfort import metrics
+from kinetosis.envs.config import atomic_write_bytes, atomic_write_text
+from kinetosis.envs.drive import ScenarioConfig
+from kinetosis.envs.world.route import load_route
+from kinetosis.training.evaluate import Limits, PolicyEvaluation
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+KMH_PER_MS = 3.6
+CSV_COLUMNS = ("policy", "episode", "seed", "occupant", "reason", "travel_time_s", "energy_regenerated_MJ",
+               "energy_net_MJ", "total_value", "comfort_reactions", "msdv_z", "vomiting_incidence_percent",
+               "msdv_x", "msdv_y", "msdv_horizontal", "msdv_combined", "rms_seat_z", "mtvv_seat_z", "vdv_seat_z",
+               "crest_factor_seat_z")
+
+
+def _mean_over_episodes(result: PolicyEvaluation, key: str) -> dict[str, float]:
+    """Occupant -> mean over episodes of one scalar metric."""
+    names = result.episodes[0]["occupants"]
+    return {name: float(np.mean([e["occupants"][name][key] for e in result.episodes])) for name in names}
+
+
+def summary(result: PolicyEvaluation) -> dict:
+    """Per-policy means over episodes (per occupant) and the checks."""
+    episodes = result.episodes
+    keys = ("total_value", "msdv_z", "vomiting_incidence_percent", "msdv_horizontal", "msdv_combined")
+    return {
+        "travel_time_s": float(np.mean([e["travel_time_s"] for e in episodes])),
+        "energy_regenerated_MJ": float(np.mean([e["energy_regenerated_MJ"] for e in episodes])),
+        "energy_net_MJ": float(np.mean([e["energy_net_MJ"] for e in episodes])),
+        "return": float(np.mean([e["return"] for e in episodes])),
+        "reasons": sorted({e["reason"] for e in episodes}),
+        "occupants": {key: _mean_over_episodes(result, key) for key in keys},
+        "checks": result.checks,
+        "passed": result.passed,
+    }
+
+
+def format_table(results: Sequence[PolicyEvaluation]) -> str:
+    """The side-by-side terminal table (means over episodes; a_v per occupant with its worst reaction)."""
+    lines = [f"{'policy':<28} {'occupant':<18} {'a_v':>7} {'band':<24} {'MSDV_z':>7} {'inc %':>6} {'MSDV_xy':>7} "
+             f"{'time s':>7} {'regen MJ':>8} {'net MJ':>7}  result"]
+    for result in results:
+        s = summary(result)
+        for i, name in enumerate(s["occupants"]["total_value"]):
+            a_v = s["occupants"]["total_value"][name]
+            band = metrics.COMFORT_BANDS[int(metrics.comfort_index(a_v))][0]
+            head = (f"{s['travel_time_s']:>7.1f} {s['energy_regenerated_MJ']:>8.3f} {s['energy_net_MJ']:>7.2f}  "
+                    f"{'PASS' if s['passed'] else 'FAIL'}") if i == 0 else ""
+            lines.append(f"{result.label[-28:]:<28} {name:<18} {a_v:>7.3f} {band:<24} "
+                         f"{s['occupants']['msdv_z'][name]:>7.3f} "
+                         f"{s['occupants']['vomiting_incidence_percent'][name]:>6.2f} "
+                         f"{s['occupants']['msdv_horizontal'][name]:>7.3f} {head}")
+        failed = [name for name, ok in result.checks.items() if not ok]
+        if failed:
+            lines.append(f"{'':<28} failed: {', '.join(failed)}")
+    return "\n".join(lines)
+
+
+def results_json(results: Sequence[PolicyEvaluation], scenario: ScenarioConfig, scenario_name: str,
+                 n_episodes: int, seed: int, limits: Limits, preset: str) -> str:
+    """The full results as JSON text."""
+    document = {
+        "scenario": scenario_name,
+        "scenario_config": scenario.model_dump(mode="json"),
+        "episodes": n_episodes,
+        "seeds": [seed + k for k in range(n_episodes)],
+        "preset": preset,
+        "limits": limits.model_dump(),
+        "policies": [{"label": r.label, "summary": summary(r), "episodes": r.episodes} for r in results],
+    }
+    return json.dumps(document, indent=2, allow_nan=False) + "\n"
+
+
+def results_csv(results: Sequence[PolicyEvaluation]) -> str:
+    """One row per policy, episode and occupant."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(CSV_COLUMNS)
+    for result in results:
+        for k, episode in enumerate(result.episodes):
+            for name, values in episode["occupants"].items():
+                writer.writerow([result.label, k, episode["seed"], name, episode["reason"],
+                                 f"{episode['travel_time_s']:.2f}", f"{episode['energy_regenerated_MJ']:.6g}",
+                                 f"{episode['energy_net_MJ']:.6g}", f"{values['total_value']:.6g}",
+                                 " / ".join(values["comfort_reactions"]), f"{values['msdv_z']:.6g}",
+                                 f"{values['vomiting_incidence_percent']:.6g}", f"{values['msdv_x']:.6g}",
+                                 f"{values['msdv_y']:.6g}", f"{values['msdv_horizontal']:.6g}",
+                                 f"{values['msdv_combined']:.6g}", f"{values['rms']['seat_z']:.6g}",
+                                 f"{values['mtvv']['seat_z']:.6g}", f"{values['vdv']['seat_z']:.6g}",
+                                 values["crest_factor"]["seat_z"]])
+    return buffer.getvalue()
+
+
+def _png(figure: Figure) -> bytes:
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png")
+    return buffer.getvalue()
+
+
+def _figure(rows: int = 1, height: float = 4.0) -> tuple[Figure, np.ndarray]:
+    figure = Figure(figsize=(10, height * rows), dpi=100, layout="constrained")
+    FigureCanvasAgg(figure)
+    return figure, np.atleast_1d(figure.subplots(rows, 1, squeeze=False)[:, 0])
+
+
+def speed_profile_png(results: Sequence[PolicyEvaluation], scenario: ScenarioConfig) -> bytes:
+    """Speed over route position for each policy's first episode, with the route's speed limit."""
+    figure, (axes,) = _figure()
+    route = load_route(scenario.route)
+    s = np.linspace(0.0, route.length, 2000)
+    axes.plot(s / 1000, route.query(s).speed_limit * KMH_PER_MS, color="0.3", linestyle="--", label="speed limit")
+    for result in results:
+        record = result.first_episode
+        axes.plot(record.position / 1000, record.speed * KMH_PER_MS, label=result.label)
+    for span in route.bridge_spans:
+        axes.axvspan(span.start / 1000, (span.start + span.length) / 1000, color="tab:blue", alpha=0.07)
+    axes.set_xlabel("position along the route (km)")
+    axes.set_ylabel("speed (km/h)")
+    axes.set_title("Speed profile (first episode; shaded: bridge span)")
+    axes.legend(fontsize="small")
+    return _png(figure)
+
+
+def _worst_occupant(result: PolicyEvaluation) -> str:
+    occupants = result.episodes[0]["occupants"]
+    return max(occupants, key=lambda name: occupants[name]["total_value"])
+
+
+def weighted_accelerations_png(results: Sequence[PolicyEvaluation], fs: float) -> bytes:
+    """Frequency-weighted seat x, y (Wd) and z (Wk) of each policy's worst occupant, first episode."""
+    figure, panels = _figure(len(results), 3.0)
+    for axes, result in zip(panels, results, strict=True):
+        name = _worst_occupant(result)
+        weighted = result.analyses[name].weighted
+        for axis in ("seat_x", "seat_y", "seat_z"):
+            if axis in weighted:
+                t = np.arange(weighted[axis].size) / fs
+                stride = max(1, t.size // 4000)
+                axes.plot(t[::stride], weighted[axis][::stride], linewidth=0.6, label=axis)
+        axes.set_title(f"{result.label}: {name} (worst a_v), weighted seat accelerations")
+        axes.set_ylabel("a_w (m/s²)")
+        axes.legend(fontsize="small", loc="upper right")
+    panels[-1].set_xlabel("time (s)")
+    return _png(figure)
+
+
+def msdv_accumulation_png(results: Sequence[PolicyEvaluation], fs: float) -> bytes:
+    """MSDV_z(t) = (∫₀ᵗ a_wf² dτ)^½ per occupant (ISO 2631-1 Annex D, eq. D.1), first episode of each policy."""
+    figure, (axes,) = _figure()
+    for number, result in enumerate(results):
+        style = ("-", "--", ":", "-.")[number % 4]
+        for name, wf_z in result.seat_wf_z.items():
+            accumulated = np.sqrt(np.cumsum(wf_z**2) / fs)
+            t = np.arange(accumulated.size) / fs
+            stride = max(1, t.size // 4000)
+            axes.plot(t[::stride], accumulated[::stride], linestyle=style, label=f"{result.label}: {name}")
+    axes.set_xlabel("time (s)")
+    axes.set_ylabel("MSDV_z (m/s^1.5)")
+    axes.set_title("Motion sickness dose accumulation (Wf, seat z)")
+    axes.legend(fontsize="x-small", ncol=2)
+    return _png(figure)
+
+
+def comfort_bands_png(results: Sequence[PolicyEvaluation]) -> bytes:
+    """Mean total value per occupant and policy against the Annex C band edges."""
+    figure, (axes,) = _figure()
+    names = list(results[0].episodes[0]["occupants"])
+    width = 0.8 / len(results)
+    top = 0.0
+    for number, result in enumerate(results):
+        values = _mean_over_episodes(result, "total_value")
+        heights = [values[name] for name in names]
+        top = max(top, *heights)
+        axes.bar(np.arange(len(names)) + number * width, heights, width, label=result.label)
+    for label, lower, _ in metrics.COMFORT_BANDS[1:]:
+        if lower < max(1.2 * top, 0.4):
+            axes.axhline(lower, color="0.5", linestyle="--", linewidth=0.7)
+            axes.text(len(names) - 0.4, lower, f"{label} ≥ {lower:g}", fontsize="x-small", va="bottom", ha="right")
+    axes.set_xticks(np.arange(len(names)) + 0.4 - width / 2, names)
+    axes.set_ylim(0, max(1.2 * top, 0.4))
+    axes.set_ylabel("total value a_v (m/s²)")
+    axes.set_title("Comfort per occupant (ISO 2631-1 §8.2, Annex C reactions)")
+    axes.legend(fontsize="small")
+    return _png(figure)
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", text).strip("_")
+
+
+def report_markdown(results: Sequence[PolicyEvaluation], scenario_name: str, n_episodes: int, seed: int,
+                    figures: Sequence[tuple[str, str]]) -> str:
+    """report.md: the summary table, the checks and the figures."""
+    lines = [f"# Evaluation on `{scenario_name}`", "",
+             f"{n_episodes} episode(s) per policy, seeds {seed}..{seed + n_episodes - 1}, deterministic actions.", "",
+             "| policy | occupant | a_v (m/s²) | reaction | MSDV_z (m/s^1.5) | incidence (%) | MSDV_xy | time (s) "
+             "| regen (MJ) | net (MJ) | result |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for result in results:
+        s = summary(result)
+        for name, a_v in s["occupants"]["total_value"].items():
+            band = metrics.COMFORT_BANDS[int(metrics.comfort_index(a_v))][0]
+            lines.append(f"| {result.label} | {name} | {a_v:.3f} | {band} | {s['occupants']['msdv_z'][name]:.3f} | "
+                         f"{s['occupants']['vomiting_incidence_percent'][name]:.2f} | "
+                         f"{s['occupants']['msdv_horizontal'][name]:.3f} | {s['travel_time_s']:.1f} | "
+                         f"{s['energy_regenerated_MJ']:.3f} | {s['energy_net_MJ']:.2f} | "
+                         f"{'PASS' if s['passed'] else 'FAIL'} |")
+    lines += ["", "## Checks", ""]
+    for result in results:
+        checks = ", ".join(f"{name}: {'yes' if ok else 'no'}" for name, ok in result.checks.items()) or "none set"
+        lines.append(f"* {result.label}: {checks}; episode ends: {', '.join(summary(result)['reasons'])}")
+    lines += ["", "Values are means over episodes; checks use the worst occupant of the worst episode.", ""]
+    for title, file_name in figures:
+        lines += [f"## {title}", "", f"![{title}]({file_name})", ""]
+    return "\n".join(lines)
+
+
+def write_report(results: Sequence[PolicyEvaluation], scenario: ScenarioConfig, scenario_name: str,
+                 n_episodes: int, seed: int, limits: Limits, preset: str, out: Path, plots: bool = True) -> None:
+    """Compute and render everything, then write each file atomically into ``out``."""
+    files: dict[str, bytes] = {}
+    figures: list[tuple[str, str]] = []
+    if plots:
+        from kinetosis.training.report_plots import render_drive_report
+
+        fs = 1.0 / scenario.physics_dt
+        rendered = [("Speed profile", "speed_profile.png", speed_profile_png(results, scenario)),
+                    ("Weighted accelerations", "weighted_accelerations.png", weighted_accelerations_png(results, fs)),
+                    ("MSDV accumulation", "msdv_accumulation.png", msdv_accumulation_png(results, fs)),
+                    ("Comfort per occupant", "comfort_bands.png", comfort_bands_png(results))]
+        for result in results:
+            for name, analysis in result.analyses.items():
+                rendered.append((f"{result.label}: {name} (first episode)",
+                                 f"drive_{_slug(result.label)}_{_slug(name)}.png", render_drive_report(analysis)))
+        for title, file_name, png in rendered:
+            files[file_name] = png
+            figures.append((title, file_name))
+    files["results.json"] = results_json(results, scenario, scenario_name, n_episodes, seed, limits,
+                                         preset).encode()
+    files["results.csv"] = results_csv(results).encode()
+    files["report.md"] = report_markdown(results, scenario_name, n_episodes, seed, figures).encode()
+    for file_name, data in files.items():
+        if file_name.endswith((".md", ".json", ".csv")):
+            atomic_write_text(out / file_name, data.decode())
+        else:
+            atomic_write_bytes(out / file_name, data)
