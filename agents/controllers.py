@@ -60,11 +60,8 @@ class Controller(Protocol):
 
 
 # ---------------------------------------------------------------------------------------------- parameters
-Share = tagged(float)
-
-
 class _RegenShare(FrozenModel):
-    regen_share: Share = Field(0.5, ge=0.0, le=1.0, description="share of each braking done by the motor [-]")
+    regen_share: tagged(float) = Field(0.5, ge=0.0, le=1.0, description="share of each braking done by the motor [-]")
 
 
 class ConstantSpeedParams(_RegenShare):

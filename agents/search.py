@@ -109,12 +109,16 @@ def run_episodes(controller: Controller, env: str | ScenarioConfig, n_episodes: 
     rounds = [seeds[start:start + batch] for start in range(0, len(seeds), batch)]
     max_steps = int(np.ceil(vector_env.config.max_episode_seconds / vector_env.config.policy_dt))
     parts = []
-    with tqdm(total=len(rounds) * max_steps, disable=not progress, desc=controller.name, unit="step") as bar:
-        for round_seeds in rounds:
-            # a short last round fills its spare rows with repeats of its first seed; they are dropped
-            padded = np.concatenate([round_seeds, np.full(batch - len(round_seeds), round_seeds[0])])
-            parts.append(_run_round(controller, vector_env, padded, bar)[:len(round_seeds)])
-    vector_env.close()
+    try:
+        with tqdm(total=len(rounds) * max_steps, disable=not progress, desc=controller.name, unit="step") as bar:
+            for round_seeds in rounds:
+                # a short last round fills its spare rows with repeats of its first seed; they are dropped
+                padded = np.concatenate([round_seeds, np.full(batch - len(round_seeds), round_seeds[0])])
+                round_end = bar.n + max_steps
+                parts.append(_run_round(controller, vector_env, padded, bar)[:len(round_seeds)])
+                bar.update(max(0, round_end - bar.n))  # a round that ended early counts as done
+    finally:
+        vector_env.close()
     rows = [row for part in parts for row in part]
     return Episodes(
         seeds=seeds,
@@ -200,7 +204,8 @@ def best_constant_speed(scenario: ScenarioConfig, speeds_kmh: Sequence[float] = 
 
     All speeds × seeds run as one vector-env batch (N = len(speeds_kmh) · len(seeds)) unless ``max_batch``
     caps it (then in chunks of whole speeds). Table values are means over the seeds; the best speed is the
-    arg-max (or arg-min, :data:`METRICS`) of the metric's column.
+    arg-max (or arg-min, :data:`METRICS`) of the metric's column among the speeds at which every seed reached
+    the route's end (among all speeds if none did).
 
     Parameters
     ----------
@@ -237,8 +242,12 @@ def best_constant_speed(scenario: ScenarioConfig, speeds_kmh: Sequence[float] = 
     shape = (len(speeds), len(seeds))
     table = {name: value(episodes).reshape(shape).mean(axis=1) for name, (value, _) in METRICS.items()}
     table["completed"] = episodes.completed.reshape(shape).mean(axis=1)
-    column = table[metric]
-    best = int(np.argmax(column) if METRICS[metric][1] == "max" else np.argmin(column))
+    # candidates: speeds at which every seed reached the route's end (a crash is short, cheap and quick),
+    # all speeds if none did
+    finishing = table["completed"] == 1.0
+    candidates = np.flatnonzero(finishing) if finishing.any() else np.arange(len(speeds))
+    column = table[metric][candidates]
+    best = int(candidates[np.argmax(column) if METRICS[metric][1] == "max" else np.argmin(column)])
     return SpeedSearch(speeds, table, metric, float(speeds[best]), episodes)
 
 

@@ -28,6 +28,7 @@ def search(scenario):
 def test_best_speed_is_the_arg_max_of_the_table_it_computed(search):
     returns = search.episodes.returns.reshape(3, 2).mean(axis=1)  # speed-major rows, means over the seeds
     np.testing.assert_allclose(search.table["return"], returns)
+    np.testing.assert_array_equal(search.table["completed"], 1.0)  # so every speed is a candidate
     assert search.best_speed_kmh == search.speeds_kmh[np.argmax(returns)]
     assert [row["speed_kmh"] for row in search.rows()] == [30.0, 45.0, 60.0]
 
@@ -81,6 +82,19 @@ def test_env_id_with_overrides_honours_the_time_cap():
     controller = make_baseline("constant_speed", CAR.model_copy(update={"max_episode_seconds": 1.0}))
     episodes = run_episodes(controller, "kinetosis/CarRoute-v0", 1, seed=0, max_episode_seconds=1.0)
     assert episodes.lengths[0] == 10 and episodes.reasons[0] == TRUNCATED
+
+
+def test_speeds_that_crash_are_no_candidates(scenario, tmp_path):
+    # a 60 m arc of R = 15 m: v²/R at 60 km/h is 18.5 m/s², beyond the tyres (μ = 1), so that speed leaves the lane
+    path = tmp_path / "hairpin.yaml"
+    path.write_text(yaml.safe_dump({"name": "hairpin", "source": "test route", "segments": [
+        {"type": "straight", "length": 20.0, "speed_limit_kmh": 70, "surface": "A"},
+        {"type": "arc", "length": 60.0, "radius": 15.0}, {"type": "straight", "length": 20.0}]}))
+    hairpin = scenario.model_copy(update={"route": str(path), "initial_speed_kmh": 20.0})
+    search = best_constant_speed(hairpin, speeds_kmh=(20.0, 60.0), metric="travel_time", progress=False)
+    assert list(search.table["completed"]) == [1.0, 0.0]
+    assert search.table["travel_time"][1] < search.table["travel_time"][0]  # the crash ends sooner ...
+    assert search.best_speed_kmh == 20.0  # ... but does not count
 
 
 def test_bad_arguments_are_errors_naming_them(scenario):
