@@ -18,6 +18,9 @@ SUBCOMMAND_MODULES: tuple[str, ...] = (
     "kinetosis.training.analyze",
     "kinetosis.training.world_cli",
     "kinetosis.training.export_motion",
+    "kinetosis.training.train",
+    "kinetosis.training.evaluate",
+    "kinetosis.training.quickstart",
 )
 
 
