@@ -21,6 +21,8 @@ SUBCOMMAND_MODULES: tuple[str, ...] = (
     "kinetosis.training.train",
     "kinetosis.training.evaluate",
     "kinetosis.training.quickstart",
+    "kinetosis.training.compare_routes",
+    "kinetosis.training.sweep",
 )
 
 
