@@ -9,9 +9,13 @@ started from rest at the first sample (``--weighting-start periodic`` treats the
 The report gives, per location and axis, the weighted r.m.s., MTVV, VDV and crest factor;
 per location the total value a_v with its Annex C comfort reactions and the motion sickness dose value
 MSDV_z (Wf on the location's z column) with the percentage who may vomit (ISO 2631-1 Annex D); and the
-overall a_v. It prints a table and writes ``report.json`` and ``report.png`` into ``--out``
-(default ``<stem>_report/`` next to the CSV); every number is computed and the plot rendered before
-anything is written, and each file is written through a temporary file and a rename.
+overall a_v. It also estimates the power spectral density of every column, unweighted and weighted (Welch:
+Hann window, 20-s segments with 50 % overlap by default, or the whole record as one segment when it is
+shorter; ``--psd-segment`` sets the segment length), with the Wf band 0.1–0.5 Hz and the comfort band
+0.5–80 Hz marked. It prints a table and writes ``report.json`` (spectra and their settings included),
+``report.png`` and ``spectra.png`` into ``--out`` (default ``<stem>_report/`` next to the CSV); every number
+is computed and the plots rendered before anything is written, and each file is written through a
+temporary file and a rename.
 """
 
 from __future__ import annotations
@@ -27,7 +31,9 @@ from pathlib import Path
 
 import numpy as np
 from kinetosis.envs.comfort import metrics
-from kinetosis.envs.comfort.weighting import MIN_SAMPLING_RATE_HZ, weight
+from kinetosis.envs.comfort.spectra import MIN_SAMPLES as MIN_SEGMENT_SAMPLES
+from kinetosis.envs.comfort.spectra import WEIGHTING_STARTS, OccupantSpectra, occupant_spectra, weight_rows
+from kinetosis.envs.comfort.weighting import MIN_SAMPLING_RATE_HZ
 from kinetosis.envs.config import atomic_write_bytes, atomic_write_text
 
 TIME_COLUMNS = ("time", "t")
@@ -40,12 +46,9 @@ MIN_DURATION_S = 2.0  # two integration times of the 1-s running r.m.s. (MTVV)
 MIN_SAMPLES = 16
 TIME_STEP_TOLERANCE = 0.01  # relative deviation of one time step from the mean step
 SICKNESS_WEIGHTING = "Wf"  # ISO 2631-1 Annex D: MSDV_z is Wf-weighted vertical acceleration
-WEIGHTING_STARTS = ("at_rest", "periodic")
-# Zeros appended before the FFT weighting: the slowest Annex A poles (Wf, ≈ 0.35 s⁻¹ decay) fall by
-# e^-21 ≈ 1e-9 in 60 s, so the impulse response does not wrap onto the record's start.
-REST_PADDING_S = 60.0
 REPORT_JSON = "report.json"
 REPORT_PNG = "report.png"
+SPECTRA_PNG = "spectra.png"
 
 
 @dataclass(frozen=True)
@@ -201,12 +204,15 @@ class DriveAnalysis:
         Axis name -> :class:`~kinetosis.envs.comfort.metrics.AxisFactor` used.
     fs_hz : float
         Sampling rate in Hz.
+    spectra : OccupantSpectra
+        Welch PSDs of every column, unweighted and weighted (also in ``report["spectra"]``).
     """
 
     report: dict
     weighted: Mapping[str, np.ndarray]
     factors: Mapping[str, metrics.AxisFactor]
     fs_hz: float
+    spectra: OccupantSpectra
 
 
 def _check_sampling_rate(record: DriveRecord, weightings: Mapping[str, str]) -> None:
@@ -218,32 +224,14 @@ def _check_sampling_rate(record: DriveRecord, weightings: Mapping[str, str]) -> 
             )
 
 
-def _weight_columns(samples: np.ndarray, fs: float, name: str, start: str) -> np.ndarray:
-    """Weight rows of ``samples`` (time last) by the analog response per FFT bin.
-
-    ``start="at_rest"``: the record's mean is removed (W(0) = 0, so it carries no weighted content) and
-    :data:`REST_PADDING_S` of zeros are appended before the FFT, which turns the circular convolution into
-    the linear one: the output is the analog filter started from rest at the first sample, like a meter
-    switched on there (start-up transient at the beginning, no wrap-around at the end).
-    ``start="periodic"``: plain circular weighting, exact for a record of whole periods.
-    """
-    if start == "periodic":
-        return weight(samples, fs, name, axis=-1, method="fft")
-    n_samples = samples.shape[-1]
-    padding = np.zeros((*samples.shape[:-1], round(REST_PADDING_S * fs)))
-    centred = samples - samples.mean(axis=-1, keepdims=True)
-    return weight(np.concatenate([centred, padding], axis=-1), fs, name, axis=-1, method="fft")[..., :n_samples]
-
-
 def _weight_by_group(signals: Mapping[str, np.ndarray], weightings: Mapping[str, str], fs: float,
                      start: str) -> dict:
-    """Weighted signals; the columns that share a weighting are filtered as one stacked array."""
-    weighted = {}
-    for name in dict.fromkeys(weightings.values()):
-        axes = [axis for axis, weighting in weightings.items() if weighting == name]
-        stacked = _weight_columns(np.stack([signals[axis] for axis in axes]), fs, name, start)
-        weighted.update(zip(axes, stacked, strict=True))
-    return weighted
+    """Weighted signals of the axes in ``weightings``, all in one stacked FFT (:func:`weight_rows`)."""
+    axes = list(weightings)
+    if not axes:
+        return {}
+    stacked = weight_rows(np.stack([signals[axis] for axis in axes]), fs, list(weightings.values()), start)
+    return dict(zip(axes, stacked, strict=True))
 
 
 def _finite_or_none(value) -> float | None:
@@ -252,7 +240,8 @@ def _finite_or_none(value) -> float | None:
 
 
 def analyze_drive(record: DriveRecord, preset: str = "iso_comfort", tau: float = 1.0,
-                  running_method: str = "linear", start: str = "at_rest") -> DriveAnalysis:
+                  running_method: str = "linear", start: str = "at_rest",
+                  psd_segment_s: float | None = None) -> DriveAnalysis:
     """ISO 2631-1 statistics of a drive record (see the module docstring for what is reported).
 
     Parameters
@@ -267,11 +256,25 @@ def analyze_drive(record: DriveRecord, preset: str = "iso_comfort", tau: float =
     running_method : {"linear", "exponential"}
         Running r.m.s. form behind MTVV.
     start : {"at_rest", "periodic"}
-        How the weighting treats the record's ends (see :func:`_weight_columns`): filter started from
-        rest at the first sample (default), or the record taken as one period of a periodic signal.
+        How the weighting treats the record's ends (see :func:`~kinetosis.envs.comfort.spectra.weight_rows`):
+        filter started from rest at the first sample (default), or the record taken as one period of a
+        periodic signal.
+    psd_segment_s : float, optional
+        Welch segment length in s for the spectra; default
+        :data:`~kinetosis.envs.comfort.spectra.DEFAULT_SEGMENT_S`, or the whole record when it is shorter.
     """
     if start not in WEIGHTING_STARTS:
         raise ValueError(f"start must be one of {WEIGHTING_STARTS}, got {start!r}")
+    nperseg = None
+    if psd_segment_s is not None:
+        if math.isfinite(psd_segment_s):
+            nperseg = round(psd_segment_s * record.fs_hz)
+        if nperseg is None or not MIN_SEGMENT_SAMPLES <= nperseg <= record.n_samples:
+            raise ValueError(
+                f"{record.source}: psd_segment_s (--psd-segment) must be between "
+                f"{MIN_SEGMENT_SAMPLES / record.fs_hz:g} s ({MIN_SEGMENT_SAMPLES} samples) and the record's "
+                f"{record.duration_s:g} s, got {psd_segment_s!r}"
+            )
     factors = metrics.resolve_preset(preset)
     outside = [record.columns[axis] for axis in record.signals if axis not in factors]
     if outside:
@@ -324,6 +327,10 @@ def analyze_drive(record: DriveRecord, preset: str = "iso_comfort", tau: float =
     overall = float(metrics.total_value({axis: metrics.rms(a_w) for axis, a_w in weighted.items()}, factors,
                                         allow_missing=True))
     overall_reactions = metrics.comfort_band(overall)
+    spectra = occupant_spectra(record.signals, fs, weightings, nperseg, start=start)
+    spectra_report = spectra.to_report()
+    for axis, entry in spectra_report["axes"].items():
+        entry["column"] = record.columns[axis]
     report = {
         "source": record.source,
         "fs_hz": fs,
@@ -340,8 +347,9 @@ def analyze_drive(record: DriveRecord, preset: str = "iso_comfort", tau: float =
             "comfort_index": overall_reactions.index,
             "missing_axes": [axis for axis in factors if axis not in record.signals],
         },
+        "spectra": spectra_report,
     }
-    return DriveAnalysis(report=report, weighted=weighted, factors=factors, fs_hz=fs)
+    return DriveAnalysis(report=report, weighted=weighted, factors=factors, fs_hz=fs, spectra=spectra)
 
 
 def format_report_table(report: Mapping) -> str:
@@ -408,7 +416,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="at_rest: weighting filters start from rest at the first sample, like a meter "
                         "(default); periodic: the record is one period of a periodic signal (exact for whole "
                         "periods, wraps the end onto the start otherwise)")
-    parser.add_argument("--no-plot", action="store_true", help="write report.json only")
+    parser.add_argument("--psd-segment", type=float, default=None, metavar="S",
+                        help="Welch segment length in s for the spectra (default 20 s, or the whole record "
+                        "when shorter)")
+    parser.add_argument("--no-plot", action="store_true", help="write report.json only (no report.png, spectra.png)")
     parser.set_defaults(func=run)
 
 
@@ -416,19 +427,21 @@ def run(args: argparse.Namespace) -> int:
     """Analyse ``args.csv``; print the table and write the report files. Returns the exit code 0."""
     record = read_drive_csv(args.csv, fs=args.fs)
     analysis = analyze_drive(record, preset=args.preset, tau=args.tau, running_method=args.running_rms,
-                             start=args.weighting_start)
+                             start=args.weighting_start, psd_segment_s=args.psd_segment)
     report_text = json.dumps(analysis.report, indent=2, allow_nan=False) + "\n"
-    png = None
+    pngs = {}
     if not args.no_plot:
         from kinetosis.training.report_plots import render_drive_report  # matplotlib only when plotting
+        from kinetosis.training.spectra_plots import render_spectra
 
-        png = render_drive_report(analysis)
+        pngs[REPORT_PNG] = render_drive_report(analysis)
+        pngs[SPECTRA_PNG] = render_spectra(analysis.spectra, f"{record.source}: acceleration spectra per axis")
     out = args.out if args.out is not None else default_output_dir(args.csv)
     atomic_write_text(out / REPORT_JSON, report_text)
     written = [REPORT_JSON]
-    if png is not None:
-        atomic_write_bytes(out / REPORT_PNG, png)
-        written.append(REPORT_PNG)
+    for name, png in pngs.items():
+        atomic_write_bytes(out / name, png)
+        written.append(name)
     print(format_report_table(analysis.report))
     print(f"\nwrote {', '.join(written)} to {out}")
     return 0

@@ -11,6 +11,7 @@ import re
 
 import numpy as np
 import pytest
+import scipy.signal
 from kinetosis.training import analyze
 from kinetosis.training.cli import main
 
@@ -133,7 +134,42 @@ def test_plot_is_written_to_the_default_folder(drive_csv):
     folder = drive_csv.with_name("drive_report")
     assert (folder / "report.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert json.loads((folder / "report.json").read_text())["preset"] == "iso_comfort"
-    assert sorted(p.name for p in folder.iterdir()) == ["report.json", "report.png"]  # no temporary files left
+    assert sorted(p.name for p in folder.iterdir()) == ["report.json", "report.png", "spectra.png"]  # no temporaries
+
+
+def test_spectra_are_plotted_and_agree_with_scipy_welch_of_the_csv_columns(drive_csv, tmp_path):
+    out = tmp_path / "out"
+    assert main(["analyze", str(drive_csv), "--out", str(out)]) == 0
+    assert (out / "spectra.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    report = json.loads((out / "report.json").read_text())
+    spectra = report["spectra"]
+    assert spectra["settings"]["nperseg"] == 2000 and spectra["settings"]["window"] == "hann"  # 20 s at 100 Hz
+    assert spectra["settings"]["noverlap"] == 1000 and spectra["settings"]["resolves_sickness_band"]
+
+    table = np.genfromtxt(drive_csv, delimiter=",", names=True)
+    for axis, column in (("seat_z", "seat_z"), ("seat_roll", "seat_roll"), ("floor_z", "feet_z")):
+        entry = spectra["axes"][axis]
+        assert entry["column"] == column
+        frequencies, psd = scipy.signal.welch(table[column], fs=FS, window="hann", nperseg=2000, noverlap=1000)
+        np.testing.assert_allclose(spectra["frequencies_hz"], frequencies, rtol=1e-12)
+        np.testing.assert_allclose(entry["unweighted_psd"], psd, rtol=1e-12, atol=1e-14 * psd.max())
+
+    # Parseval on the weighted PSD: ∫ PSD df = a_w² with a_w from the spec's weighting factors (closed form)
+    bin_width = spectra["settings"]["bin_spacing_hz"]
+    assert np.sum(spectra["axes"]["seat_z"]["weighted_psd"]) * bin_width == pytest.approx(
+        expected_seat_z_rms() ** 2, rel=0.01)
+    assert np.sum(spectra["axes"]["seat_y"]["weighted_psd"]) * bin_width == pytest.approx((0.4 * WD_1) ** 2, rel=0.01)
+    assert spectra["axes"]["seat_y"]["weighting"] == "Wd" and spectra["axes"]["seat_roll"]["unit"] == "(rad/s^2)^2/Hz"
+
+
+def test_psd_segment_option_sets_the_welch_segment(drive_csv, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["analyze", str(drive_csv), "--out", str(out), "--no-plot", "--psd-segment", "10"]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["report.json"]
+    settings = json.loads((out / "report.json").read_text())["spectra"]["settings"]
+    assert settings["nperseg"] == 1000 and settings["n_segments"] == 11  # (6000 - 500) // 500
+    assert main(["analyze", str(drive_csv), "--out", str(tmp_path / "bad"), "--psd-segment", "61"]) == 2
+    assert "--psd-segment" in capsys.readouterr().err and not (tmp_path / "bad").exists()
 
 
 def test_failure_while_plotting_leaves_no_file(drive_csv, tmp_path, monkeypatch):
@@ -143,6 +179,18 @@ def test_failure_while_plotting_leaves_no_file(drive_csv, tmp_path, monkeypatch)
         raise ValueError("plot failed")
 
     monkeypatch.setattr(report_plots, "render_drive_report", broken)
+    out = tmp_path / "out"
+    assert main(["analyze", str(drive_csv), "--out", str(out)]) == 2
+    assert not out.exists()
+
+
+def test_failure_while_plotting_spectra_leaves_no_file(drive_csv, tmp_path, monkeypatch):
+    from kinetosis.training import spectra_plots
+
+    def broken(spectra, title):
+        raise ValueError("spectra plot failed")
+
+    monkeypatch.setattr(spectra_plots, "render_spectra", broken)
     out = tmp_path / "out"
     assert main(["analyze", str(drive_csv), "--out", str(out)]) == 2
     assert not out.exists()
