@@ -184,6 +184,27 @@ def ride_model(params: BusParameters) -> tuple[LinearSystem, dict[str, dict[str,
 _N_Q = 11
 _INPUT_ORDER = ("steer", "axle_force_x", "road_z", "road_zdot", "ground_vy", "aero", "grade")
 _ROLL, _PITCH, _FRONT_ROLL, _REAR_ROLL = 1, 2, 4, 6
+_N_X = 2 * _N_Q
+_N_SEATS = _N_Q - 7  # 11 coordinates = body (3) + two axles (2 each) + one heave per seat
+# The held forces Q act on these coordinates only (heave, roll, pitch, front and rear axle roll); the kernels
+# carry just these columns of the force gains, since the other entries of Q are always zero.
+_FORCE_COORDINATES = np.array([0, _ROLL, _PITCH, _FRONT_ROLL, _REAR_ROLL])
+# Kernel work vector u = [x (22), ξ (4), ξ̇ (4), Q on _FORCE_COORDINATES (5)]: offsets of its parts.
+_U_ROAD, _U_ROAD_RATE, _U_FORCE, _N_U = _N_X, _N_X + 4, _N_X + 8, _N_X + 13
+# Row blocks of the packed kernel matrix, each transposed so that a product is a sum of contiguous columns (an
+# axpy that vectorises without reordering any sum): [Φ Γ_ξ Γ_ξ̇ Γ_Q]ᵀ (35 x 22); [A[n:] B[n:]]ᵀ (35 x 11, q̈ from
+# u); contact and seat rows on q (11 x 8): columns 0-3 k_t J_contact, columns 4-7 e_seat − J_seat base. The width
+# pads 22 to a multiple of the 4-double SIMD width (zero columns); the q̈ block uses the first half (11 + 1 pad).
+_M_RIDE, _M_ACCEL, _M_POINTS, _N_M_ROWS, _M_WIDTH = 0, _N_U, 2 * _N_U, 2 * _N_U + _N_Q, 24
+# Kernel scalar vector: the named scalars above, then per wheel static load [N], k_t [N/m], C_α [N/rad].
+_S_STATIC, _S_TYRE, _S_CORNERING, _N_KERNEL_SCALARS = _N_SCALARS, _N_SCALARS + 4, _N_SCALARS + 8, _N_SCALARS + 12
+# Columns of the packed kernel output (N, [n,] 28), viewed as the ChassisOutputs fields.
+_OUTPUT_COLUMNS = {"speed": 0, "lateral_velocity": 1, "yaw_rate": 2, "accel_cog": slice(3, 6),
+                   "angular_velocity": slice(6, 9), "angular_acceleration": slice(9, 12), "roll": 12, "pitch": 13,
+                   "seat_heave": slice(14, 14 + _N_SEATS), "seat_heave_accel": slice(18, 18 + _N_SEATS),
+                   "wheel_loads": slice(22, 26), "slip_angles": slice(26, 28)}
+_O_ACCEL, _O_ANGULAR_VELOCITY, _O_ANGULAR_ACCEL, _O_ROLL, _O_PITCH = 3, 6, 9, 12, 13
+_O_SEAT, _O_SEAT_ACCEL, _O_LOADS, _O_SLIPS, _N_OUTPUT_COLUMNS = 14, 18, 22, 26, 28
 
 
 @dataclass(frozen=True)
@@ -194,6 +215,7 @@ class _StepMatrices:
     road_gain: np.ndarray  # Γ₀ on ξ (22, 4)
     road_rate_gain: np.ndarray  # Γ₀ on ξ̇ + Γ₁ on ξ (ramp ξ + t ξ̇) (22, 4)
     force_gain: np.ndarray  # Γ₀ on Q (22, 11)
+    kernel: np.ndarray  # the packed kernel matrix (_N_M_ROWS, _M_WIDTH), row blocks _M_RIDE, _M_ACCEL, _M_POINTS
 
 
 class Bus:
@@ -209,6 +231,8 @@ class Bus:
     n_axles = 2
 
     def __init__(self, params: BusParameters):
+        if len(params.seats) != _N_SEATS:
+            raise ValueError(f"{params.name}: seats has {len(params.seats)} entries, the 13-DOF bus has {_N_SEATS}")
         self.params = params
         system, points = ride_model(params)
         self.ride_system = system
@@ -253,6 +277,10 @@ class Bus:
         scalars[_FRICTION] = params.tyre_friction
         scalars[_MIN_SLIP_SPEED] = params.min_slip_speed
         self._scalars = scalars
+        self._kernel_scalars = np.concatenate([scalars, self.static_wheel_loads, tyre_stiffness, self._cornering])
+        seat_rows = -self._seat_base_rows  # seat heave relative to its base: (e_seat − J_seat) q
+        seat_rows[np.arange(len(self._seat_index)), self._seat_index] += 1.0
+        self._point_rows = np.concatenate([self._load_rows, seat_rows]).T  # (11, 8), the _M_POINTS block
         self._n_inputs = n_inputs
         self._step_cache: dict[float, _StepMatrices] = {}
 
@@ -304,12 +332,19 @@ class Bus:
         if key not in self._step_cache:
             ramp = discretise_ramp(self._a, self._b, key)
             m = self._n_inputs
-            self._step_cache[key] = _StepMatrices(
-                transition=np.ascontiguousarray(ramp.transition),
-                road_gain=np.ascontiguousarray(ramp.hold_gain[:, :m]),
-                road_rate_gain=np.ascontiguousarray(ramp.hold_gain[:, m : 2 * m] + ramp.ramp_gain[:, :m]),
-                force_gain=np.ascontiguousarray(ramp.hold_gain[:, 2 * m :]),
-            )
+            transition = np.ascontiguousarray(ramp.transition)
+            road_gain = np.ascontiguousarray(ramp.hold_gain[:, :m])
+            road_rate_gain = np.ascontiguousarray(ramp.hold_gain[:, m : 2 * m] + ramp.ramp_gain[:, :m])
+            force_gain = np.ascontiguousarray(ramp.hold_gain[:, 2 * m :])
+            kernel = np.zeros((_N_M_ROWS, _M_WIDTH))
+            kernel[_M_RIDE:_M_ACCEL, :_N_X] = np.hstack([transition, road_gain, road_rate_gain,
+                                                  force_gain[:, _FORCE_COORDINATES]]).T
+            acceleration_input = self._acceleration_input
+            kernel[_M_ACCEL:_M_POINTS, :_N_Q] = np.hstack([
+                self._acceleration_state, acceleration_input[:, : 2 * m],
+                acceleration_input[:, 2 * m + _FORCE_COORDINATES]]).T
+            kernel[_M_POINTS:, : self._point_rows.shape[1]] = self._point_rows
+            self._step_cache[key] = _StepMatrices(transition, road_gain, road_rate_gain, force_gain, kernel)
         return self._step_cache[key]
 
     def initial_state(self, n: int, speed: float | np.ndarray) -> np.ndarray:
@@ -322,19 +357,25 @@ class Bus:
         return state
 
     def _check(self, state: np.ndarray, inputs: ChassisInputs, dt: float, sequence: bool) -> tuple[int, ...]:
-        lead = inputs.check(self.n_axles, self.n_wheels, sequence=sequence)
-        if state.shape != (lead[0], self.n_states):
-            raise ValueError(f"state: shape {state.shape}, expected ({lead[0]}, {self.n_states}) to match the inputs")
+        """Leading shape (N,) or (N, n) of the inputs; raises naming the field whose shape is wrong."""
+        shapes = (np.shape(inputs.steer), np.shape(inputs.axle_force_x), np.shape(inputs.road_z),
+                  np.shape(inputs.road_zdot), np.shape(inputs.ground_vy), np.shape(inputs.aero),
+                  np.shape(inputs.grade))
+        lead = shapes[0]
+        if shapes != (lead, lead + (2,), lead + (4,), lead + (4,), lead, lead + (6,), lead) or len(lead) != (
+                2 if sequence else 1):
+            lead = inputs.check(self.n_axles, self.n_wheels, sequence=sequence)  # raises, naming the field
+        if np.shape(state) != (lead[0], _N_X + 3):
+            raise ValueError(f"state: shape {np.shape(state)}, expected ({lead[0]}, {self.n_states}) "
+                             "to match the inputs")
         if not dt > 0:
             raise ValueError(f"dt must be > 0 s, got {dt}")
         return lead
 
     def substep(self, state: np.ndarray, inputs: ChassisInputs, dt: float) -> tuple[np.ndarray, ChassisOutputs]:
         """One physics step of ``dt`` [s] for all N buses (compiled path)."""
-        self._check(state, inputs, dt, sequence=False)
-        sequence = ChassisInputs(**{name: value[:, None] for name, value in vars(inputs).items()})
-        new_state, outputs = self._run_compiled(state, sequence, dt, 1)
-        return new_state, ChassisOutputs(**{name: value[:, 0] for name, value in vars(outputs).items()})
+        (n_vehicles,) = self._check(state, inputs, dt, sequence=False)
+        return self._run_compiled(_bus_kernel_single, state, inputs, dt, (n_vehicles,))
 
     def substeps(self, state: np.ndarray, inputs: ChassisInputs, dt: float,
                  n: int) -> tuple[np.ndarray, ChassisOutputs]:
@@ -342,22 +383,23 @@ class Bus:
         lead = self._check(state, inputs, dt, sequence=True)
         if lead[1] != n:
             raise ValueError(f"substeps: inputs carry {lead[1]} steps, n = {n}")
-        return self._run_compiled(state, inputs, dt, n)
+        return self._run_compiled(_bus_kernel, state, inputs, dt, lead)
 
-    def _run_compiled(self, state, inputs: ChassisInputs, dt: float, n: int):
-        m = self.step_matrices(dt)
-        n_vehicles = state.shape[0]
+    def _run_compiled(self, kernel, state: np.ndarray, inputs: ChassisInputs, dt: float,
+                      lead: tuple[int, ...]) -> tuple[np.ndarray, ChassisOutputs]:
+        """Run ``kernel`` on a copy of ``state``; the outputs are views of one packed (*lead, 28) array."""
+        dt = float(dt)
+        matrices = self._step_cache[dt].kernel if dt in self._step_cache else self.step_matrices(dt).kernel
         new_state = np.array(state, dtype=np.float64, order="C")
-        out = _allocate_outputs(n_vehicles, n, self.n_seats)
-        _bus_kernel(
-            new_state, float(dt),
-            *(np.ascontiguousarray(getattr(inputs, name), dtype=np.float64) for name in _INPUT_ORDER),
-            m.transition, m.road_gain, m.road_rate_gain, m.force_gain,
-            self._acceleration_state, self._acceleration_input, self._load_rows, self.static_wheel_loads,
-            self._tyre_stiffness, self._cornering, self._seat_base_rows, self._seat_index, self._scalars,
-            *(out[name] for name in ChassisOutputs.field_names()),
-        )
-        return new_state, ChassisOutputs(**out)
+        packed = np.empty(lead + (_N_OUTPUT_COLUMNS,))
+        kernel(new_state, dt, np.ascontiguousarray(inputs.steer, dtype=np.float64),
+               np.ascontiguousarray(inputs.axle_force_x, dtype=np.float64),
+               np.ascontiguousarray(inputs.road_z, dtype=np.float64),
+               np.ascontiguousarray(inputs.road_zdot, dtype=np.float64),
+               np.ascontiguousarray(inputs.ground_vy, dtype=np.float64),
+               np.ascontiguousarray(inputs.aero, dtype=np.float64),
+               np.ascontiguousarray(inputs.grade, dtype=np.float64), matrices, self._kernel_scalars, packed)
+        return new_state, ChassisOutputs(**{name: packed[..., column] for name, column in _OUTPUT_COLUMNS.items()})
 
     # ----- reference path (plain numpy, vectorised over vehicles) -----
 
@@ -443,139 +485,139 @@ class Bus:
         return state, ChassisOutputs(**{name: np.stack(values, axis=1) for name, values in records.items()})
 
 
-def _allocate_outputs(n_vehicles: int, n_steps: int, n_seats: int) -> dict[str, np.ndarray]:
-    trailing = {"accel_cog": (3,), "angular_velocity": (3,), "angular_acceleration": (3,), "seat_heave": (n_seats,),
-                "seat_heave_accel": (n_seats,), "wheel_loads": (4,), "slip_angles": (2,)}
-    return {name: np.zeros((n_vehicles, n_steps, *trailing.get(name, ()))) for name in ChassisOutputs.field_names()}
+@njit(cache=True, fastmath=False, boundscheck=False, inline="always")
+def _held_forces(u, speed, lateral, yaw_rate, steer, cos_d, sin_d, sin_grade, fx_front, fx_rear, ground_vy, aero,
+                 matrices, s, loads, slips):
+    """Compiled twin of ``Bus._evaluate`` for one vehicle at one instant.
 
-
-@njit(cache=True, fastmath=False)
-def _evaluate_one(x, speed, lateral, yaw_rate, steer, fx_front, fx_rear, road_z, ground_vy, aero, grade,
-                  load_rows, static_loads, tyre_stiffness, cornering, s, loads, slips, forces, rates):
-    """Compiled twin of ``Bus._evaluate`` for one vehicle; fills loads, slips, forces, rates in place.
-
-    rates = [a_x, a_y, v̇_x, v̇_y, ω̇_z].
+    Reads x and ξ from the work vector ``u``, fills ``loads`` (4) and ``slips`` (2), writes the held forces Q
+    into ``u[_U_FORCE:]`` and returns (a_x, a_y, ω̇_z) [m/s², m/s², rad/s²].
     """
-    for w in range(4):
-        total = static_loads[w] + tyre_stiffness[w] * road_z[w]
-        for j in range(_N_Q):
-            total -= load_rows[w, j] * x[j]
-        loads[w] = total
+    for w in range(4):  # static + tyre deflection force k_t (ξ − z_contact)
+        loads[w] = s[_S_STATIC + w] + s[_S_TYRE + w] * u[_U_ROAD + w]
+    for j in range(_N_Q):
+        q_j = u[j]
+        for w in range(4):
+            loads[w] -= matrices[_M_POINTS + j, w] * q_j
     slip_speed = max(speed, s[_MIN_SLIP_SPEED])
     relative_vy = lateral - ground_vy
     slips[0] = steer - (relative_vy + s[_LF] * yaw_rate) / slip_speed
     slips[1] = -(relative_vy - s[_LR] * yaw_rate) / slip_speed
-    fy_front = (brush_lateral_force_scalar(slips[0], loads[0], cornering[0], s[_FRICTION])
-                + brush_lateral_force_scalar(slips[0], loads[1], cornering[1], s[_FRICTION]))
-    fy_rear = (brush_lateral_force_scalar(slips[1], loads[2], cornering[2], s[_FRICTION])
-               + brush_lateral_force_scalar(slips[1], loads[3], cornering[3], s[_FRICTION]))
-    cos_d, sin_d = np.cos(steer), np.sin(steer)
+    fy_front = (brush_lateral_force_scalar(slips[0], loads[0], s[_S_CORNERING], s[_FRICTION])
+                + brush_lateral_force_scalar(slips[0], loads[1], s[_S_CORNERING + 1], s[_FRICTION]))
+    fy_rear = (brush_lateral_force_scalar(slips[1], loads[2], s[_S_CORNERING + 2], s[_FRICTION])
+               + brush_lateral_force_scalar(slips[1], loads[3], s[_S_CORNERING + 3], s[_FRICTION]))
     drag = s[_DRAG] * speed * abs(speed)
     rolling = s[_ROLLING] * s[_MASS] * s[_GRAVITY] if speed > 0.0 else 0.0
-    sin_grade = grade / np.sqrt(1.0 + grade * grade)
     aero_x = aero[0] - drag
     specific_x = (fx_front * cos_d - fy_front * sin_d + fx_rear + aero_x - rolling) / s[_MASS]
     accel_x = specific_x - s[_GRAVITY] * sin_grade
     front_lateral = fy_front * cos_d + fx_front * sin_d
     accel_y = (front_lateral + fy_rear + aero[1]) / s[_MASS]  # eq. 39 with total mass
     yaw_accel = (s[_LF] * front_lateral - s[_LR] * fy_rear + aero[5]) / s[_YAW_INERTIA]  # eq. 40
-    for j in range(_N_Q):
-        forces[j] = 0.0
-    forces[0] = aero[2]
-    forces[_ROLL] = (s[_ROLL_DEPTH] * (s[_SPRUNG] * accel_y - aero[1]) + aero[3]
-                     - aero[2] * s[_ROLL_DEPTH] * x[_ROLL])
-    forces[_PITCH] = -s[_PITCH_DEPTH] * (s[_SPRUNG] * specific_x - aero_x) + aero[4]
-    forces[_FRONT_ROLL] = s[_HRC_F] * fy_front
-    forces[_REAR_ROLL] = s[_HRC_R] * fy_rear
-    rates[0] = accel_x
-    rates[1] = accel_y
-    rates[2] = accel_x + lateral * yaw_rate
-    rates[3] = accel_y - speed * yaw_rate
-    rates[4] = yaw_accel
+    u[_U_FORCE] = aero[2]  # Q on the coordinates _FORCE_COORDINATES: heave, roll, pitch, front and rear axle roll
+    u[_U_FORCE + 1] = (s[_ROLL_DEPTH] * (s[_SPRUNG] * accel_y - aero[1]) + aero[3]
+                       - aero[2] * s[_ROLL_DEPTH] * u[_ROLL])
+    u[_U_FORCE + 2] = -s[_PITCH_DEPTH] * (s[_SPRUNG] * specific_x - aero_x) + aero[4]
+    u[_U_FORCE + 3] = s[_HRC_F] * fy_front
+    u[_U_FORCE + 4] = s[_HRC_R] * fy_rear
+    return accel_x, accel_y, yaw_accel
 
 
-@njit(cache=True, fastmath=False)
-def _bus_kernel(state, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade,
-                transition, road_gain, road_rate_gain, force_gain, acceleration_state, acceleration_input,
-                load_rows, static_loads, tyre_stiffness, cornering, seat_base_rows, seat_index, s,
-                out_speed, out_lateral, out_yaw_rate, out_accel_cog, out_angular_velocity, out_angular_acceleration,
-                out_roll, out_pitch, out_seat_heave, out_seat_heave_accel, out_wheel_loads, out_slip_angles):
-    """Fused substeps for all vehicles: same arithmetic as ``Bus.reference_substeps``."""
+@njit(cache=True, fastmath=False, boundscheck=False, inline="always")
+def _bus_step(row, steer, fx_front, fx_rear, road_z, road_zdot, ground_vy, aero, grade, dt, matrices, s, out,
+              u, new_x, q_accel, loads, slips):
+    """One substep of one bus: same arithmetic as one step of ``Bus.reference_substeps``.
+
+    Advances the state ``row`` (25) in place and writes the packed outputs (28) into ``out``; ``u`` (35),
+    ``new_x`` (_M_WIDTH), ``q_accel`` (_M_WIDTH / 2), ``loads`` (4) and ``slips`` (2) are scratch. The column sums
+    run to the scratch lengths, read at run time: with a compile-time bound LLVM unrolls them into scalar code,
+    with this one it vectorises them (same order of additions, so the same bits).
+    """
+    width, accel_width = new_x.shape[0], q_accel.shape[0]
+    for j in range(_N_X):
+        u[j] = row[j]
+    for w in range(4):
+        u[_U_ROAD + w] = road_z[w]
+        u[_U_ROAD_RATE + w] = road_zdot[w]
+    speed, lateral, yaw_rate = row[_N_X], row[_N_X + 1], row[_N_X + 2]
+    cos_d, sin_d = np.cos(steer), np.sin(steer)
+    sin_grade = grade / np.sqrt(1.0 + grade * grade)
+    accel_x, accel_y, yaw_accel = _held_forces(u, speed, lateral, yaw_rate, steer, cos_d, sin_d, sin_grade,
+                                               fx_front, fx_rear, ground_vy, aero, matrices, s, loads, slips)
+    speed_rate = accel_x + lateral * yaw_rate
+    lateral_rate = accel_y - speed * yaw_rate
+    for r in range(width):
+        new_x[r] = 0.0
+    for j in range(_N_U):  # exact ride step x' = Φ x + Γ_ξ ξ + Γ_ξ̇ ξ̇ + Γ_Q Q, summed column by column
+        u_j = u[j]
+        for r in range(width):
+            new_x[r] += matrices[_M_RIDE + j, r] * u_j
+    speed = max(speed + dt * speed_rate, 0.0)
+    lateral = lateral + dt * lateral_rate
+    yaw_rate = yaw_rate + dt * yaw_accel
+    for j in range(_N_X):
+        u[j] = new_x[j]
+        row[j] = new_x[j]
+    row[_N_X], row[_N_X + 1], row[_N_X + 2] = speed, lateral, yaw_rate
+    for w in range(4):  # road at the end of the step (ramp)
+        u[_U_ROAD + w] = road_z[w] + dt * road_zdot[w]
+    accel_x, accel_y, yaw_accel = _held_forces(u, speed, lateral, yaw_rate, steer, cos_d, sin_d, sin_grade,
+                                               fx_front, fx_rear, ground_vy, aero, matrices, s, loads, slips)
+    for r in range(accel_width):
+        q_accel[r] = 0.0
+    for j in range(_N_U):  # q̈ = A[n:] x + B[n:] [ξ, ξ̇, Q] at the end of the step
+        u_j = u[j]
+        for r in range(accel_width):
+            q_accel[r] += matrices[_M_ACCEL + j, r] * u_j
+    out[0], out[1], out[2] = speed, lateral, yaw_rate
+    out[_O_ACCEL] = accel_x + s[_PITCH_DEPTH] * q_accel[_PITCH]
+    out[_O_ACCEL + 1] = accel_y - s[_ROLL_DEPTH] * q_accel[_ROLL]
+    out[_O_ACCEL + 2] = q_accel[0]
+    out[_O_ANGULAR_VELOCITY] = new_x[_N_Q + _ROLL]
+    out[_O_ANGULAR_VELOCITY + 1] = new_x[_N_Q + _PITCH]
+    out[_O_ANGULAR_VELOCITY + 2] = yaw_rate
+    out[_O_ANGULAR_ACCEL] = q_accel[_ROLL]
+    out[_O_ANGULAR_ACCEL + 1] = q_accel[_PITCH]
+    out[_O_ANGULAR_ACCEL + 2] = yaw_accel
+    out[_O_ROLL] = new_x[_ROLL]
+    out[_O_PITCH] = new_x[_PITCH]
+    for seat in range(_N_SEATS):
+        out[_O_SEAT + seat] = 0.0
+        out[_O_SEAT_ACCEL + seat] = 0.0
+    for j in range(_N_Q):  # (e_seat − J_seat base) applied to q and q̈
+        q_j = new_x[j]
+        q_accel_j = q_accel[j]
+        for seat in range(_N_SEATS):
+            out[_O_SEAT + seat] += matrices[_M_POINTS + j, 4 + seat] * q_j
+            out[_O_SEAT_ACCEL + seat] += matrices[_M_POINTS + j, 4 + seat] * q_accel_j
+    for w in range(4):
+        out[_O_LOADS + w] = loads[w]
+    out[_O_SLIPS] = slips[0]
+    out[_O_SLIPS + 1] = slips[1]
+
+
+@njit(cache=True, fastmath=False, boundscheck=False)
+def _bus_kernel(state, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade, matrices, s, out):
+    """``n`` substeps of every bus: inputs (N, n, ...), packed outputs (N, n, 28); ``state`` advanced in place."""
     n_vehicles, n_steps = steer.shape
-    n_x = 2 * _N_Q
-    n_seats = seat_index.shape[0]
-    loads = np.empty(4)
-    slips = np.empty(2)
-    forces = np.empty(_N_Q)
-    rates = np.empty(5)
-    x = np.empty(n_x)
-    new_x = np.empty(n_x)
-    road_end = np.empty(4)
-    q_accel = np.empty(_N_Q)
+    width = matrices.shape[1]
+    u, new_x, q_accel = np.empty(_N_U), np.empty(width), np.empty(width // 2)
+    loads, slips = np.empty(4), np.empty(2)
     for i in range(n_vehicles):
-        for j in range(n_x):
-            x[j] = state[i, j]
-        speed, lateral, yaw_rate = state[i, 22], state[i, 23], state[i, 24]
+        row = state[i]
         for k in range(n_steps):
-            _evaluate_one(x, speed, lateral, yaw_rate, steer[i, k], axle_force_x[i, k, 0], axle_force_x[i, k, 1],
-                          road_z[i, k], ground_vy[i, k], aero[i, k], grade[i, k],
-                          load_rows, static_loads, tyre_stiffness, cornering, s, loads, slips, forces, rates)
-            for r in range(n_x):  # exact ride step: Φ x + Γ_ξ ξ + Γ_ξ̇ ξ̇ + Γ_Q Q
-                total = 0.0
-                for j in range(n_x):
-                    total += transition[r, j] * x[j]
-                for w in range(4):
-                    total += road_gain[r, w] * road_z[i, k, w] + road_rate_gain[r, w] * road_zdot[i, k, w]
-                for j in range(_N_Q):
-                    total += force_gain[r, j] * forces[j]
-                new_x[r] = total
-            speed = max(speed + dt * rates[2], 0.0)
-            lateral = lateral + dt * rates[3]
-            yaw_rate = yaw_rate + dt * rates[4]
-            for j in range(n_x):
-                x[j] = new_x[j]
-            for w in range(4):
-                road_end[w] = road_z[i, k, w] + dt * road_zdot[i, k, w]
-            _evaluate_one(x, speed, lateral, yaw_rate, steer[i, k], axle_force_x[i, k, 0], axle_force_x[i, k, 1],
-                          road_end, ground_vy[i, k], aero[i, k], grade[i, k],
-                          load_rows, static_loads, tyre_stiffness, cornering, s, loads, slips, forces, rates)
-            for r in range(_N_Q):  # q̈ = A[n:] x + B[n:] [ξ, ξ̇, Q]
-                total = 0.0
-                for j in range(n_x):
-                    total += acceleration_state[r, j] * x[j]
-                for w in range(4):
-                    total += acceleration_input[r, w] * road_end[w] + acceleration_input[r, 4 + w] * road_zdot[i, k, w]
-                for j in range(_N_Q):
-                    total += acceleration_input[r, 8 + j] * forces[j]
-                q_accel[r] = total
-            out_speed[i, k] = speed
-            out_lateral[i, k] = lateral
-            out_yaw_rate[i, k] = yaw_rate
-            out_accel_cog[i, k, 0] = rates[0] + s[_PITCH_DEPTH] * q_accel[_PITCH]
-            out_accel_cog[i, k, 1] = rates[1] - s[_ROLL_DEPTH] * q_accel[_ROLL]
-            out_accel_cog[i, k, 2] = q_accel[0]
-            out_angular_velocity[i, k, 0] = x[_N_Q + _ROLL]
-            out_angular_velocity[i, k, 1] = x[_N_Q + _PITCH]
-            out_angular_velocity[i, k, 2] = yaw_rate
-            out_angular_acceleration[i, k, 0] = q_accel[_ROLL]
-            out_angular_acceleration[i, k, 1] = q_accel[_PITCH]
-            out_angular_acceleration[i, k, 2] = rates[4]
-            out_roll[i, k] = x[_ROLL]
-            out_pitch[i, k] = x[_PITCH]
-            for seat in range(n_seats):
-                base = 0.0
-                base_accel = 0.0
-                for j in range(_N_Q):
-                    base += seat_base_rows[seat, j] * x[j]
-                    base_accel += seat_base_rows[seat, j] * q_accel[j]
-                out_seat_heave[i, k, seat] = x[seat_index[seat]] - base
-                out_seat_heave_accel[i, k, seat] = q_accel[seat_index[seat]] - base_accel
-            for w in range(4):
-                out_wheel_loads[i, k, w] = loads[w]
-            out_slip_angles[i, k, 0] = slips[0]
-            out_slip_angles[i, k, 1] = slips[1]
-        for j in range(n_x):
-            state[i, j] = x[j]
-        state[i, 22] = speed
-        state[i, 23] = lateral
-        state[i, 24] = yaw_rate
+            _bus_step(row, steer[i, k], axle_force_x[i, k, 0], axle_force_x[i, k, 1], road_z[i, k], road_zdot[i, k],
+                      ground_vy[i, k], aero[i, k], grade[i, k], dt, matrices, s, out[i, k],
+                      u, new_x, q_accel, loads, slips)
+
+
+@njit(cache=True, fastmath=False, boundscheck=False)
+def _bus_kernel_single(state, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade, matrices, s, out):
+    """One substep of every bus: inputs (N, ...), packed outputs (N, 28); ``state`` advanced in place."""
+    width = matrices.shape[1]
+    u, new_x, q_accel = np.empty(_N_U), np.empty(width), np.empty(width // 2)
+    loads, slips = np.empty(4), np.empty(2)
+    for i in range(steer.shape[0]):
+        _bus_step(state[i], steer[i], axle_force_x[i, 0], axle_force_x[i, 1], road_z[i], road_zdot[i], ground_vy[i],
+                  aero[i], grade[i], dt, matrices, s, out[i], u, new_x, q_accel, loads, slips)
