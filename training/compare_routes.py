@@ -74,8 +74,8 @@ def load_policy(policy: str, scenario: ScenarioConfig, **params: Any):
     ----------
     policy
         ``baseline:NAME`` (``constant_speed``, ``speed_limit``, ``comfort``, ``regen_first``; see
-        ``configs/agents/baselines.yaml``) or the path of a ``kinetosis train`` run folder, loaded as
-        ``kinetosis evaluate`` loads it (model and frozen normalisation statistics).
+        ``configs/agents/baselines.yaml``) or a ``kinetosis train`` run folder (``RUN``, ``RUN:best``,
+        ``RUN:final``), loaded by ``kinetosis evaluate``'s own loader (model and frozen normalisation statistics).
     scenario
         The scenario the policy will drive (baselines read their limits from it).
     **params
@@ -87,12 +87,9 @@ def load_policy(policy: str, scenario: ScenarioConfig, **params: Any):
         return make_baseline(policy[len(BASELINE_PREFIX):], scenario, **params)
     if params:
         raise ValueError(f"policy {policy!r}: parameters {sorted(params)} apply to baselines only")
-    run_folder = Path(policy)
-    if not run_folder.is_dir():
-        raise FileNotFoundError(f"policy {policy!r}: neither baseline:NAME nor an existing run folder")
-    from kinetosis.training.evaluate import load_run_policy
+    from kinetosis.training.evaluate import parse_policy
 
-    return load_run_policy(run_folder)
+    return parse_policy(policy, scenario)[1]
 
 
 # ----------------------------------------------------------------------------- episodes

@@ -122,3 +122,11 @@ def test_bad_override_names_the_field(tmp_path, capsys):
     assert code == 2
     assert "max_episode_secs" in capsys.readouterr().err
     assert not list(tmp_path.iterdir())
+
+
+def test_missing_run_folder_is_a_clear_error(tmp_path, capsys):
+    code = main(["compare-routes", "choice_rough_shortcut", "--policy", str(tmp_path / "no_run"),
+                 "--out", str(tmp_path / "out")])
+    assert code == 2
+    assert "no_run" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
