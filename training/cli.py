@@ -23,6 +23,7 @@ SUBCOMMAND_MODULES: tuple[str, ...] = (
     "kinetosis.training.quickstart",
     "kinetosis.training.compare_routes",
     "kinetosis.training.sweep",
+    "kinetosis.training.case_studies",
 )
 
 

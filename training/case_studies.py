@@ -1,0 +1,481 @@
+"""Salter et al. (2019) case studies on the kinetosis drive simulation: ``kinetosis case-study A|B|C``.
+
+Each study drives one vehicle along a route at a speed held by a P loop on the route's speed limit, and feeds
+every occupant condition (a seat or head position, a gaze schedule, the anticipation term on or off) to the
+vision-and-motion predictor (:class:`~kinetosis.envs.sickness.salter.SalterMeter`, MISC) and to the 6-DOF SVC
+model (:class:`~kinetosis.envs.sickness.svc.SVCMeter`, MSI %) as a second column:
+
+* A — a grid of head positions through a saloon cabin (front and rear rows), Salter's standard task, on the
+  provocative test route; the figure is the cabin plan with the predicted MISC at each position;
+* B — the automated pod on the urban loop at 25 km/h for 15 min: reading for 50 s, then the gaze ahead on a
+  forward-facing seat vs a rearward-facing one, with and without the anticipation term;
+* C — a high and a low display (the reading gaze's pitch), slalom at 25 km/h for 900 s in the saloon.
+
+Per policy step (0.1 s) of one vehicle with M conditions as its occupants:
+
+* motion: the seat-surface dynamic specific force x, y, z of each condition's point
+  (``DriveSimulation.last_occupant_table``, all physics samples) → SalterMeter (which Wf-weights it);
+* vision: the world pose of the body (route x, y, heading plus e_y, e_ψ; roll and pitch of the last sample;
+  the static sprung-CoG height — body heave of a few mm is below the camera's 2 cm height step) and each
+  condition's gaze → :meth:`EyeCamera.shares` and :meth:`EyeCamera.anticipation` toward the path point 40 m
+  ahead, refreshed every ``vision_every`` steps and held in between;
+* SVC: specific force with gravity (dynamic force + 9.81 m/s² on occupant z) and the body angular velocity in
+  the occupant frame (the head moving with the seat).
+
+"Without the anticipation term" sets An ≡ 1 (eq. 11 then counts the horizon whether or not the path ahead is in
+view); "with" uses the camera's An. Outputs in ``--out`` (default ``case_study_<X>/``): ``table.csv``,
+``table.md``, ``figure.png``, each written atomically. ``--quick`` runs the study's reduced settings
+(``quick_*`` fields: shorter drive, coarser grid) for tests and CI.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from kinetosis.envs.config import FrozenModel, atomic_write_bytes, atomic_write_text, load_yaml, shipped_config, tagged
+from kinetosis.envs.drive import ACTION_NAMES, KMH, ActionMode, DriveSimulation, OccupantConfig, ScenarioConfig
+from kinetosis.envs.occupants.cabin import Cabin, CabinSeat, load_cabin
+from kinetosis.envs.occupants.camera import (
+    SHARE_NAMES,
+    CameraConfig,
+    EyeCamera,
+    VehiclePose,
+    VisionQuantisation,
+    route_preview_point,
+)
+from kinetosis.envs.occupants.points import GRAVITY
+from kinetosis.envs.occupants.tasks import GazeSchedule
+from kinetosis.envs.sickness.salter import SalterMeter, load_salter_weights
+from kinetosis.envs.sickness.svc import SVCMeter, load_svc_parameters
+from pydantic import Field, PositiveFloat, PositiveInt, model_validator
+
+STUDIES = ("A", "B", "C")
+"""Names accepted by ``kinetosis case-study``."""
+
+PREVIEW_DISTANCE = 40.0
+"""Distance of Salter's anticipation marker ahead on the path [m] (spec "Inputs" 4)."""
+
+
+class Condition(FrozenModel):
+    """One occupant condition: where the eye sits, what it looks at, and whether An enters eq. 11.
+
+    Attributes
+    ----------
+    name : str
+        Label in the table.
+    seat : str
+        Cabin seat name (its H-point is the motion point, its eye the camera, its facing both frames').
+    gaze : GazeSchedule
+        Gaze schedule in the occupant frame.
+    anticipation_term : bool
+        True: An from the camera; False: An ≡ 1.
+    """
+
+    name: str
+    seat: str
+    gaze: GazeSchedule
+    anticipation_term: bool = True
+
+
+class HeadGrid(FrozenModel):
+    """A plan grid of head positions (study A): every (x, y) pair becomes a seat without a backrest.
+
+    The H-point height is interpolated linearly in x between ``z_at_x``'s two (x, z) points (the front and rear
+    seats' H-points) and held beyond them; the eye is the cabin's seat-shape eye height above it.
+
+    Attributes
+    ----------
+    x, y : list of float
+        Grid lines, body frame [m] (x forward, y left).
+    z_at_x : ((float, float), (float, float))
+        Two (x, z) H-point anchors [m].
+    """
+
+    x: tagged(list[float]) = Field(min_length=1)
+    y: tagged(list[float]) = Field(min_length=1)
+    z_at_x: tagged(tuple[tuple[float, float], tuple[float, float]])
+
+    def h_points(self) -> np.ndarray:
+        """H-points of the grid, row-major in (x, y), shape (len(x) · len(y), 3) [m]."""
+        (x_a, z_a), (x_b, z_b) = sorted(self.z_at_x)
+        xx, yy = np.meshgrid(np.asarray(self.x, float), np.asarray(self.y, float), indexing="ij")
+        zz = np.interp(xx, [x_a, x_b], [z_a, z_b])
+        return np.stack([xx, yy, zz], -1).reshape(-1, 3)
+
+
+class CaseStudyConfig(FrozenModel):
+    """One case study (``configs/case_studies/<A|B|C>.yaml``).
+
+    Attributes
+    ----------
+    study : "A", "B" or "C"
+        Which study (selects the figure).
+    title : str
+        Heading of the table.
+    vehicle, powertrain, aero, route : str
+        Scenario parts (shipped names or YAML paths).
+    cabin : str
+        Cabin preset of the eye cameras.
+    speed_kmh : float
+        Cruise speed [km/h]; the target is min(cruise, speed limit here and 15 m ahead).
+    speed_gain : float
+        k_p of the speed loop a = k_p (v* − v) [1/s].
+    duration_s, quick_duration_s : float
+        Simulated time of the full and the ``--quick`` run [s] (the route's end stops either earlier).
+    conditions : list of Condition
+        Occupant conditions (B, C); empty for A.
+    grid, quick_grid : HeadGrid or None
+        Head-position grid of study A (full and ``--quick``); its gaze is ``grid_gaze``.
+    grid_gaze : GazeSchedule or None
+        Task of every grid position (A: Salter's standard task).
+    action_mode : str
+        The scenario's action mode; with "speed+steer+regen" (a powertrain with commanded regen blending, as
+        ev_pod) the steering correction is 0 and the regen share 1 (the motor brakes first).
+    salter_weights, svc_parameters : str
+        Presets of the two predictors.
+    vision_every : int
+        Recompute shares and An every this many policy steps (held in between).
+    gaze_step_deg : float
+        Gaze quantisation of the eye camera [deg].
+    road_seed : int
+        Seed of the road profile.
+    """
+
+    study: Literal["A", "B", "C"]
+    title: str
+    vehicle: str
+    powertrain: str
+    aero: str = "car"
+    route: str
+    cabin: str
+    speed_kmh: tagged(PositiveFloat)
+    speed_gain: tagged(PositiveFloat) = 0.8
+    duration_s: tagged(PositiveFloat)
+    quick_duration_s: tagged(PositiveFloat)
+    conditions: list[Condition] = []
+    grid: HeadGrid | None = None
+    quick_grid: HeadGrid | None = None
+    grid_gaze: GazeSchedule | None = None
+    action_mode: ActionMode = "speed"
+    salter_weights: str = "salter_original"
+    svc_parameters: str = "svc_in1"
+    vision_every: PositiveInt = 1
+    gaze_step_deg: PositiveFloat = 2.0
+    road_seed: int = 0
+
+    @model_validator(mode="after")
+    def _has_occupants(self) -> CaseStudyConfig:
+        grid_fields = (self.grid, self.quick_grid, self.grid_gaze)
+        if any(field is not None for field in grid_fields) and not all(field is not None for field in grid_fields):
+            raise ValueError("grid, quick_grid and grid_gaze go together: give all three or none")
+        if not self.conditions and self.grid is None:
+            raise ValueError("give conditions or a grid (with quick_grid and grid_gaze)")
+        return self
+
+
+def load_case_study(name_or_path: str | Path) -> CaseStudyConfig:
+    """A study's settings: ``A``, ``B``, ``C`` (shipped ``configs/case_studies/``) or a YAML path."""
+    path = shipped_config("case_studies", f"{name_or_path}.yaml") if str(name_or_path) in STUDIES else name_or_path
+    return load_yaml(path, CaseStudyConfig)
+
+
+@dataclass(frozen=True)
+class StudySetup:
+    """The cabin and conditions a study runs (study A's grid expanded to seats and conditions)."""
+
+    cabin: Cabin
+    conditions: tuple[Condition, ...]
+
+
+def study_setup(config: CaseStudyConfig, quick: bool) -> StudySetup:
+    """Expand ``config`` into a cabin and its conditions; A's grid seats are added to the preset's seats."""
+    cabin = load_cabin(config.cabin)
+    conditions = list(config.conditions)
+    if config.grid is not None:
+        grid = config.quick_grid if quick else config.grid
+        seats = [CabinSeat(name=f"head x{x:+.2f} y{y:+.2f}", h_point=(float(x), float(y), float(z)), backrest=False)
+                 for x, y, z in grid.h_points()]
+        cabin = cabin.model_copy(update={"seats": [*cabin.seats, *seats]})
+        conditions += [Condition(name=seat.name, seat=seat.name, gaze=config.grid_gaze) for seat in seats]
+    return StudySetup(cabin=cabin, conditions=tuple(conditions))
+
+
+@dataclass(frozen=True)
+class StudyResult:
+    """What a study run gives, per condition (axis M) and per policy step (axis T).
+
+    Attributes
+    ----------
+    conditions : tuple of Condition
+        The M conditions.
+    seats : tuple of CabinSeat
+        Each condition's seat.
+    times : ndarray, shape (T,)
+        End time of each policy step [s].
+    misc, msi : ndarray, shape (T, M)
+        Salter MISC and SVC MSI [%] after each step.
+    time_to_misc6 : ndarray, shape (M,)
+        Time when MISC first reached the weights' threshold (6) [s], NaN if never.
+    mean_shares : ndarray, shape (M, 4)
+        Time-mean vision shares [%] (:data:`SHARE_NAMES`).
+    anticipation_fraction : ndarray, shape (M,)
+        Share of time with the path ahead in view (the camera's An, whatever the condition's term).
+    distance_m, wall_seconds : float
+        Distance driven [m] and the run's wall-clock time [s].
+    """
+
+    conditions: tuple[Condition, ...]
+    seats: tuple[CabinSeat, ...]
+    times: np.ndarray
+    misc: np.ndarray
+    msi: np.ndarray
+    time_to_misc6: np.ndarray
+    mean_shares: np.ndarray
+    anticipation_fraction: np.ndarray
+    distance_m: float
+    wall_seconds: float
+
+
+def _scenario(config: CaseStudyConfig, seats: list[CabinSeat], duration: float) -> ScenarioConfig:
+    occupants = tuple(OccupantConfig(name=f"condition {index}", position=seat.h_point, facing=seat.facing)
+                      for index, seat in enumerate(seats))
+    return ScenarioConfig(vehicle=config.vehicle, powertrain=config.powertrain, aero=config.aero, route=config.route,
+                          storm="none", wind=False, deck_motion=False, occupants=occupants,
+                          action_mode=config.action_mode,
+                          initial_speed_kmh=config.speed_kmh, max_episode_seconds=duration)
+
+
+def _speed_action(simulation: DriveSimulation, cruise: float, gain: float) -> np.ndarray:
+    """P speed loop a = k_p (v* − v), v* = min(cruise, limit at s and 15 m ahead), as action 0 of (N, A).
+
+    A steering correction, where the action mode has one, is 0; a regen share is +1 (all braking by the motor
+    as far as its limits allow).
+    """
+    s = simulation.frame[:, 0]
+    limit = np.minimum(simulation.route.query(s).speed_limit, simulation.route.query(s + 15.0).speed_limit)
+    speed = simulation.chassis_state[:, simulation.speed_column]
+    accel = gain * (np.minimum(cruise, limit) - speed)
+    config = simulation.config
+    names = ACTION_NAMES[config.action_mode]
+    action = np.zeros((s.shape[0], len(names)))
+    action[:, 0] = np.clip(accel / np.where(accel >= 0.0, config.accel_max, config.decel_max), -1.0, 1.0)
+    if "regen_share" in names:
+        action[:, names.index("regen_share")] = 1.0
+    return action
+
+
+def _body_pose(simulation: DriveSimulation, cog_height: float) -> VehiclePose:
+    """World pose of each body from the route start: the route point moved by e_y, heading plus e_ψ."""
+    s, e_y, e_psi = simulation.frame.T
+    here, start = simulation.route.query(s), simulation.route.query(np.zeros(1))
+    outputs = simulation.last_outputs
+    return VehiclePose(x=here.x - start.x[0] - e_y * np.sin(here.heading),
+                       y=here.y - start.y[0] + e_y * np.cos(here.heading), heading=here.heading + e_psi,
+                       roll=outputs.roll[:, -1], pitch=outputs.pitch[:, -1], cog_height=np.full(s.shape, cog_height))
+
+
+def run_study(config: CaseStudyConfig, quick: bool = False) -> StudyResult:
+    """Drive the study's vehicle and meter every condition (see the module docstring); one vehicle, M occupants."""
+    started = time.perf_counter()
+    setup = study_setup(config, quick)
+    cabin = setup.cabin
+    seat_index = np.array([cabin.seat_index(condition.seat) for condition in setup.conditions])
+    seats = [cabin.seats[index] for index in seat_index]
+    duration = config.quick_duration_s if quick else config.duration_s
+    simulation = DriveSimulation(_scenario(config, seats, duration), 1)
+    simulation.reset(np.ones(1, dtype=bool), [np.random.SeedSequence(config.road_seed)])
+    camera = EyeCamera(cabin, CameraConfig(), quantisation=VisionQuantisation(gaze=float(np.radians(
+        config.gaze_step_deg))))
+    n_conditions = len(seats)
+    salter = SalterMeter(load_salter_weights(config.salter_weights), (1, n_conditions), simulation.fs)
+    svc = SVCMeter(load_svc_parameters(config.svc_parameters), (1, n_conditions), simulation.dt)
+    facing_sign = np.array([[1.0, 1.0, 1.0] if seat.facing == "forward" else [-1.0, -1.0, 1.0] for seat in seats])
+    uses_anticipation = np.array([condition.anticipation_term for condition in setup.conditions])
+    cog_height = float(simulation.vehicle.params.sprung_cog_height)
+
+    policy_dt = simulation.config.policy_dt
+    n_steps = int(round(duration / policy_dt))
+    times = policy_dt * np.arange(1, n_steps + 1)
+    # every condition's gaze over the whole run at once (mid-step times), shape (T, M) each
+    gazes = [condition.gaze.gaze(times - 0.5 * policy_dt) for condition in setup.conditions]
+    gaze_yaw = np.stack([yaw for yaw, _ in gazes], -1)
+    gaze_pitch = np.stack([pitch for _, pitch in gazes], -1)
+
+    misc, msi = np.zeros((n_steps, n_conditions)), np.zeros((n_steps, n_conditions))
+    share_sum, seen_sum = np.zeros((n_conditions, len(SHARE_NAMES))), np.zeros(n_conditions)
+    cruise = config.speed_kmh * KMH
+    steps_done = 0
+    for step in range(n_steps):
+        result = simulation.step(_speed_action(simulation, cruise, config.speed_gain))
+        if step % config.vision_every == 0:
+            pose = _body_pose(simulation, cog_height)
+            preview = route_preview_point(simulation.route, simulation.frame[:, 0], PREVIEW_DISTANCE)
+            yaw, pitch = gaze_yaw[step][None, :], gaze_pitch[step][None, :]
+            shares = camera.shares(seat_index, yaw, pitch, pose)
+            seen = camera.anticipation(seat_index, yaw, pitch, pose, preview)
+            anticipation = np.where(uses_anticipation, seen, 1.0)
+        table = simulation.last_occupant_table  # (1, M, 3 surfaces, 6, k)
+        seat_force = np.moveaxis(table[:, :, 0, 0:3, :], -1, -2)  # (1, M, k, 3), static 1 g removed
+        salter.update(seat_force, shares, anticipation)
+        omega = simulation.last_outputs.angular_velocity[:, None] * facing_sign[None, :, None, :]  # (1, M, k, 3)
+        specific_force = seat_force + np.array([0.0, 0.0, GRAVITY])
+        svc.update(np.broadcast_to(omega, specific_force.shape), specific_force)
+        misc[step], msi[step] = salter.misc[0], svc.msi[0]
+        share_sum += shares[0]
+        seen_sum += seen[0]
+        steps_done = step + 1
+        if result.terminated[0] or result.truncated[0]:
+            break
+    return StudyResult(conditions=setup.conditions, seats=tuple(seats), times=times[:steps_done],
+                       misc=misc[:steps_done], msi=msi[:steps_done], time_to_misc6=salter.time_to_threshold[0],
+                       mean_shares=share_sum / steps_done, anticipation_fraction=seen_sum / steps_done,
+                       distance_m=float(simulation.frame[0, 0]), wall_seconds=time.perf_counter() - started)
+
+
+# ---------------------------------------------------------------------------------------------- outputs
+TABLE_COLUMNS = ("condition", "seat_x_m", "seat_y_m", "facing", "anticipation_term", "misc_final",
+                 "time_to_misc6_s", "svc_msi_final_pct", "sky_pct", "horizon_pct", "ground_pct", "obscuration_pct",
+                 "path_in_view_pct")
+"""Columns of every study's table (one row per condition)."""
+
+
+def table_rows(result: StudyResult) -> list[dict[str, object]]:
+    """One dict per condition with the :data:`TABLE_COLUMNS`."""
+    rows = []
+    for index, (condition, seat) in enumerate(zip(result.conditions, result.seats, strict=True)):
+        shares = result.mean_shares[index]
+        rows.append({
+            "condition": condition.name, "seat_x_m": seat.h_point[0], "seat_y_m": seat.h_point[1],
+            "facing": seat.facing, "anticipation_term": condition.anticipation_term,
+            "misc_final": float(result.misc[-1, index]), "time_to_misc6_s": float(result.time_to_misc6[index]),
+            "svc_msi_final_pct": float(result.msi[-1, index]),
+            **{f"{name}_pct": float(share) for name, share in zip(SHARE_NAMES, shares, strict=True)},
+            "path_in_view_pct": 100.0 * float(result.anticipation_fraction[index]),
+        })
+    return rows
+
+
+def _format(value: object) -> str:
+    if isinstance(value, float):
+        return "never" if np.isnan(value) else f"{value:.3f}"
+    return str(value)
+
+
+def render_csv(rows: list[dict[str, object]]) -> str:
+    """CSV text (header + rows); NaN times as empty fields."""
+    lines = [",".join(TABLE_COLUMNS)]
+    for row in rows:
+        cells = []
+        for column in TABLE_COLUMNS:
+            value = row[column]
+            if isinstance(value, float):
+                cells.append("" if np.isnan(value) else repr(value))
+            else:
+                cells.append(f'"{value}"' if "," in str(value) else str(value))
+        lines.append(",".join(cells))
+    return "\n".join(lines) + "\n"
+
+
+def render_markdown(config: CaseStudyConfig, result: StudyResult, quick: bool) -> str:
+    """Markdown table with a heading that says what was driven."""
+    header = (f"## Case study {config.study}{' (quick)' if quick else ''}: {config.title}\n\n"
+              f"{config.vehicle} on {config.route}, cruise {config.speed_kmh:g} km/h, {result.times[-1]:.0f} s "
+              f"simulated, {result.distance_m:.0f} m; Salter weights {config.salter_weights}, SVC "
+              f"{config.svc_parameters}; vision every {config.vision_every} step(s), gaze step "
+              f"{config.gaze_step_deg:g}°. Run time {result.wall_seconds:.0f} s.\n\n")
+    lines = ["| " + " | ".join(TABLE_COLUMNS) + " |", "|" + "---|" * len(TABLE_COLUMNS)]
+    lines += ["| " + " | ".join(_format(row[column]) for column in TABLE_COLUMNS) + " |" for row in table_rows(result)]
+    return header + "\n".join(lines) + "\n"
+
+
+def render_figure(config: CaseStudyConfig, setup: StudySetup, result: StudyResult) -> bytes:
+    """PNG: study A the cabin plan with MISC at each head position; B and C MISC (and MSI) over time."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(10, 6), dpi=100, layout="constrained")
+    FigureCanvasAgg(figure)
+    final = result.misc[-1]
+    if config.study == "A":
+        axes = figure.subplots()
+        shell = setup.cabin.shell
+        if shell is not None:
+            rear, front = min(x for x, _ in shell.rear_wall), max(x for x, _ in shell.front_wall)
+            width = shell.half_width
+            axes.plot([rear, front, front, rear, rear], [-width, -width, width, width, -width], color="0.3")
+        for seat in setup.cabin.seats[: len(load_cabin(config.cabin).seats)]:
+            axes.add_patch(_seat_patch(seat))
+        x = np.array([seat.h_point[0] for seat in result.seats])
+        y = np.array([seat.h_point[1] for seat in result.seats])
+        points = axes.scatter(x, y, c=final, s=260, cmap="viridis", edgecolors="k", zorder=3)
+        for x_value, y_value, value in zip(x, y, final, strict=True):
+            axes.annotate(f"{value:.1f}", (x_value, y_value), textcoords="offset points", xytext=(0, 12),
+                          ha="center", fontsize=8)
+        figure.colorbar(points, ax=axes, label="predicted MISC at the end (Salter)")
+        axes.set_aspect("equal")
+        axes.set_xlabel("x from the CoG, forward [m]")
+        axes.set_ylabel("y, left [m]")
+        axes.set_title(f"Case study A: MISC after {result.times[-1]:.0f} s at each head position (plan view)")
+    else:
+        misc_axes, msi_axes = figure.subplots(2, 1, sharex=True)
+        for index, condition in enumerate(result.conditions):
+            misc_axes.plot(result.times, result.misc[:, index], label=condition.name)
+            msi_axes.plot(result.times, result.msi[:, index], label=condition.name)
+        misc_axes.axhline(6.0, color="0.5", linestyle=":", linewidth=1)
+        misc_axes.set_ylabel("MISC (Salter)")
+        misc_axes.legend(fontsize=8)
+        msi_axes.set_ylabel("MSI (6-DOF SVC) [%]")
+        msi_axes.set_xlabel("time [s]")
+        misc_axes.set_title(f"Case study {config.study}: {config.title}")
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png")
+    return buffer.getvalue()
+
+
+def _seat_patch(seat: CabinSeat):
+    from matplotlib.patches import Rectangle
+
+    x, y, _ = seat.h_point
+    return Rectangle((x - 0.25, y - 0.25), 0.5, 0.5, facecolor="0.9", edgecolor="0.5", zorder=1)
+
+
+def write_outputs(config: CaseStudyConfig, result: StudyResult, out: Path, quick: bool) -> list[Path]:
+    """Write ``table.csv``, ``table.md`` and ``figure.png`` in ``out`` atomically; return their paths."""
+    setup = study_setup(config, quick)
+    rows = table_rows(result)
+    paths = [out / "table.csv", out / "table.md", out / "figure.png"]
+    figure = render_figure(config, setup, result)  # rendered before any file is written
+    atomic_write_text(paths[0], render_csv(rows))
+    atomic_write_text(paths[1], render_markdown(config, result, quick))
+    atomic_write_bytes(paths[2], figure)
+    return paths
+
+
+# ---------------------------------------------------------------------------------------------- CLI
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``case-study`` subcommand."""
+    parser = subparsers.add_parser(
+        "case-study", prog="kinetosis case-study",
+        help="Salter et al. case studies A (head positions), B (pod facing), C (display height)",
+        description=__doc__.split("\n\n", 1)[1], formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("study", metavar="A|B|C", help="a shipped study (A, B, C) or a case-study YAML file")
+    parser.add_argument("--out", type=Path, default=None, help="output folder (default: case_study_<study>/)")
+    parser.add_argument("--quick", action="store_true", help="reduced run (short drive, coarse grid) for tests/CI")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run one study, write its outputs and print the markdown table. Returns 0."""
+    config = load_case_study(args.study)
+    out = args.out if args.out is not None else Path(f"case_study_{config.study}")
+    result = run_study(config, quick=args.quick)
+    paths = write_outputs(config, result, out, args.quick)
+    print(render_markdown(config, result, args.quick))
+    print("wrote " + ", ".join(str(path) for path in paths))
+    return 0
