@@ -284,8 +284,11 @@ def route_summary(name: str, outcomes: Sequence[EpisodeOutcome], occupant_names:
 
 
 def rank_routes(summaries: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
-    """Routes from least to most sickness: worst occupant's mean incidence, then travel time; ``rank`` from 1."""
-    ordered = sorted(summaries, key=lambda row: (row["incidence_worst"], row["travel_time_s"]))
+    """Routes ranked from 1: those whose every episode reached the end first (a failed or truncated episode's
+    dose covers only part of the route, so it is not comparable), then least sickness (worst occupant's mean
+    incidence), then the shorter travel time."""
+    ordered = sorted(summaries, key=lambda row: (row["completed"] < row["episodes"], row["incidence_worst"],
+                                                 row["travel_time_s"]))
     return [{"rank": rank, **row} for rank, row in enumerate(ordered, start=1)]
 
 
@@ -336,20 +339,28 @@ def _png(figure) -> bytes:
 
 
 def render_pareto(ranked: Sequence[Mapping[str, Any]], episodes: Mapping[str, Sequence[EpisodeOutcome]]) -> bytes:
-    """Worst occupant's vomiting incidence [%] against travel time [s], every episode and each route's mean."""
+    """Worst occupant's vomiting incidence [%] against travel time [s], every episode and each route's mean.
+
+    The Pareto front is taken over the routes whose every episode reached the end; the others are drawn hollow.
+    """
     from matplotlib.figure import Figure
 
     figure = Figure(figsize=(7, 5))
     ax = figure.add_subplot()
-    front = pareto_front([row["travel_time_s"] for row in ranked], [row["incidence_worst"] for row in ranked])
-    for index, (row, on_front) in enumerate(zip(ranked, front, strict=True)):
+    complete = [row for row in ranked if row["completed"] == row["episodes"]]
+    front = pareto_front([row["travel_time_s"] for row in complete], [row["incidence_worst"] for row in complete])
+    on_front = {row["route"] for row, chosen in zip(complete, front, strict=True) if chosen}
+    for index, row in enumerate(ranked):
         outcomes = episodes[row["route"]]
         color = f"C{index}"
         ax.scatter([o.travel_time_s for o in outcomes], [o.incidence.max() for o in outcomes], s=12, alpha=0.4,
                    color=color)
-        ax.scatter(row["travel_time_s"], row["incidence_worst"], s=90, marker="*" if on_front else "o",
-                   color=color, edgecolors="black",
-                   label=f"{row['rank']}. {row['route']}" + (" (Pareto)" if on_front else ""))
+        finished = row["completed"] == row["episodes"]
+        note = " (Pareto)" if row["route"] in on_front else ("" if finished else
+                                                             f" ({row['completed']}/{row['episodes']} reached the end)")
+        ax.scatter(row["travel_time_s"], row["incidence_worst"], s=90, marker="*" if row["route"] in on_front else "o",
+                   color=color if finished else "none", edgecolors=color if not finished else "black",
+                   label=f"{row['rank']}. {row['route']}{note}")
     ax.set_xlabel("travel time [s]")
     ax.set_ylabel("vomiting incidence, worst occupant [%]")
     ax.set_title("sickness against travel time (means: large markers; * non-dominated)")

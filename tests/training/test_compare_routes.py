@@ -21,6 +21,7 @@ from kinetosis.training.compare_routes import (
     check_endpoints,
     dose_profile,
     pareto_front,
+    rank_routes,
     roll_out,
 )
 
@@ -43,8 +44,8 @@ def test_shipped_route_set_writes_ranked_table_and_figures(tmp_path, capsys):
     rows = _read_csv(out / "routes.csv")
     assert [row["route"] for row in rows] != [] and {row["route"] for row in rows} == set(SHIPPED_ROUTE_SET)
     assert [int(row["rank"]) for row in rows] == [1, 2, 3]
-    worst = [float(row["incidence_worst"]) for row in rows]
-    assert worst == sorted(worst)  # ranked from least to most sickness
+    keys = [(int(row["completed"]) < int(row["episodes"]), float(row["incidence_worst"])) for row in rows]
+    assert keys == sorted(keys)  # finished routes first, then least to most sickness
     occupants = [occupant.name for occupant in CAR.occupants]
     for row in rows:
         for name in occupants:
@@ -130,3 +131,10 @@ def test_missing_run_folder_is_a_clear_error(tmp_path, capsys):
     assert code == 2
     assert "no_run" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()
+
+
+def test_a_route_whose_episodes_fail_ranks_after_the_finished_ones():
+    finished = {"route": "long", "episodes": 2, "completed": 2, "incidence_worst": 0.5, "travel_time_s": 200.0}
+    crashed = {"route": "rough", "episodes": 2, "completed": 1, "incidence_worst": 0.1, "travel_time_s": 50.0}
+    quick = {**finished, "route": "quick", "travel_time_s": 150.0}
+    assert [row["route"] for row in rank_routes([crashed, finished, quick])] == ["quick", "long", "rough"]
