@@ -63,8 +63,8 @@ road, turbulence and deck-motion realisation per episode, drawn from the episode
 
 ## Episode End
 
-Termination: the route's end (success); lane departure (|e_y| > 1.5 m), a wheel's vertical load reaching
-zero (lift-off), roll beyond 0.15 rad (rollover) or a physics blow-up (failures, terminal penalty).
+Termination: the route's end (success); lane departure (|e_y| > 1.5 m), a wheel without vertical load over a
+whole policy step (lift-off), roll beyond 0.15 rad (rollover) or a physics blow-up (failures, terminal penalty).
 ``info["termination_reason"]`` names it. Truncation: ``max_episode_seconds`` (1200 s; the registered
 ``TimeLimit`` uses the same cap).
 

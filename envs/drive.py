@@ -310,6 +310,7 @@ class DriveSimulation:
         self.powertrain_state = self.powertrain.initial_state(n)
         self.driver_state = self.driver.initial_state(n)
         self.frame = np.zeros((n, 3))  # s, e_y, e_psi
+        self._preview_cache: tuple[np.ndarray | None, object] = (None, None)
         self.time = np.zeros(n)
         self.steps = np.zeros(n, dtype=np.int64)
         self.last_outputs: ChassisOutputs | None = None
@@ -373,8 +374,7 @@ class DriveSimulation:
         speed = state[:, self.speed_column]
         s, e_y, e_psi = self.frame.T
 
-        here = self.route.query(s)
-        ahead = self.route.query(s[:, None] + self._preview_offsets)
+        ahead = self._preview()
         steer = self.driver.steer(e_y, e_psi, speed, ahead.curvature)
         if "steer_correction" in names:
             steer = steer + config.steer_correction_max * action[:, names.index("steer_correction")]
@@ -384,7 +384,7 @@ class DriveSimulation:
         frame_before = self.frame.copy()
         s_before = frame_before[:, 0]
         energy_before = self.net_energy()
-        result = self._advance(accel_command, steer, regen_share, here)
+        result = self._advance(accel_command, steer, regen_share, ahead.grade[:, 0])
         self.steps += 1
         self.time += config.policy_dt
 
@@ -426,7 +426,7 @@ class DriveSimulation:
         """
         config = self.config
         speed = self.chassis_state[:, self.speed_column]
-        ahead = self.route.query(self.frame[:, :1] + self._preview_offsets)
+        ahead = self._preview()
         target, braking_ahead = self.driver.target_speed(ahead.curvature, ahead.speed_limit)
         self.driver_state, command = self.driver.acceleration(self.driver_state, speed, target, braking_ahead,
                                                               config.policy_dt)
@@ -447,14 +447,27 @@ class DriveSimulation:
         # net energy drawn from the store: battery discharge (−Δ battery) plus fuel
         return ps[:, POWERTRAIN_STATE["fuel_energy"]] - ps[:, POWERTRAIN_STATE["battery_energy_change"]]
 
-    def _advance(self, accel_command, steer, regen_share, here) -> dict[str, np.ndarray]:
+    def _preview(self):
+        """The route at the K preview points ahead of every vehicle (point 0 at the vehicle).
+
+        One query per pose: the observation, the driver and the next step's grade share it (the cache is
+        keyed by the arc lengths it was computed for).
+        """
+        s = self.frame[:, 0]
+        cached_s, sample = self._preview_cache
+        if cached_s is None or not np.array_equal(cached_s, s):
+            sample = self.route.query(s[:, None] + self._preview_offsets)
+            self._preview_cache = (s.copy(), sample)
+        return sample
+
+    def _advance(self, accel_command, steer, regen_share, grade) -> dict[str, np.ndarray]:
         config, vehicle = self.config, self.vehicle
         n, k, dt = self.n, self.n_substeps, self.dt
         state = self.chassis_state
         speed = state[:, self.speed_column]
 
         # ---- powertrain at the policy rate: F = m a + resistances (drag, rolling, grade)
-        lon = self._resistance(speed, here.grade)
+        lon = self._resistance(speed, grade)
         force = self.powertrain.force_for_acceleration(accel_command, lon)
         loads = self._driven_axle_load()
         self.powertrain_state, pt = self.powertrain.substep(
@@ -477,15 +490,15 @@ class DriveSimulation:
         aero = np.zeros((n, k, 6))
         wind_speed = np.zeros(n)
         wind_angle = np.zeros(n)
+        path = self.route.query(s_path)
         if self.wind is not None:
-            heading = self.route.query(s_path).heading + self.frame[:, 2:3]
+            heading = path.heading + self.frame[:, 2:3]
             sample = self.wind.sample(heading, speed, k, lateral_velocity=state[:, self.speed_column + 1:
                                                                                self.speed_column + 2])
             coefficients = interpolate_coefficients(self.aero, sample.yaw_angle)
             aero = self._aero_loads(coefficients, sample.relative_speed, speed)
             wind_speed, wind_angle = sample.wind_speed[:, -1], sample.wind_angle[:, -1]
         self.wind_observation = (wind_speed, wind_angle)
-        path = self.route.query(s_path)
         inputs = ChassisInputs(
             steer=np.repeat(steer[:, None], k, axis=1),
             axle_force_x=np.repeat(axle_force[:, None, :], k, axis=1),
@@ -600,7 +613,10 @@ class DriveSimulation:
                   | (np.abs(self.chassis_state[:, self.speed_column]) > config.max_speed))
         reason[self.frame[:, 0] >= self.route.length - 1e-6] = TERMINATION_REASONS.index("route_end")
         reason[np.abs(self.frame[:, 1]) > config.lane_margin] = TERMINATION_REASONS.index("lane_departure")
-        reason[np.any(outputs.wheel_loads <= 0.0, axis=(1, 2))] = TERMINATION_REASONS.index("wheel_lift_off")
+        # lift-off: a wheel without vertical load over the whole policy step; a momentary hop (the wheel mode's
+        # half period is ≈ 50 ms) on a rough road is no failure
+        lifted = np.any(np.all(outputs.wheel_loads <= 0.0, axis=1), axis=1)
+        reason[lifted] = TERMINATION_REASONS.index("wheel_lift_off")
         reason[np.any(np.abs(outputs.roll) > config.rollover_roll, axis=1)] = TERMINATION_REASONS.index("rollover")
         reason[blowup] = TERMINATION_REASONS.index("physics_blowup")
         if blowup.any():  # the episode ends here; restart the vehicle's physics so further steps stay defined
@@ -643,7 +659,7 @@ class DriveSimulation:
         state = self.chassis_state
         speed = state[:, self.speed_column]
         s, e_y, e_psi = self.frame.T
-        ahead = self.route.query(s[:, None] + self._preview_offsets)
+        ahead = self._preview()
         wind_speed, wind_angle = self.wind_observation
         return {
             "speed": speed,

@@ -266,7 +266,13 @@ def test_action_of_the_wrong_shape_is_an_error_naming_the_mode():
 
 
 def test_baseline_driver_completes_the_car_route_in_lane():
-    env = gym.make("kinetosis/CarRoute-v0")
+    info, worst_offset, length = _drive_baseline("kinetosis/CarRoute-v0", "salter_provocation")
+    assert info["termination_reason"] == "route_end"
+    assert info["position"] == pytest.approx(length, abs=3.0)
+    assert worst_offset < 0.5 * 1.5  # half the lane margin
+
+def _drive_baseline(env_id: str, route: str) -> tuple[dict, float, float]:
+    env = gym.make(env_id, route=route, max_episode_seconds=3000.0)
     simulation = env.unwrapped.simulation
     env.reset(seed=0)
     worst_offset = 0.0
@@ -274,7 +280,15 @@ def test_baseline_driver_completes_the_car_route_in_lane():
         _, _, terminated, truncated, info = env.step(simulation.baseline_action()[0].astype(np.float32))
         worst_offset = max(worst_offset, abs(info["lateral_offset"]))
         if terminated or truncated:
-            break
+            return info, worst_offset, simulation.route.length
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("env_id", "route"), [("kinetosis/BusBridge-v0", "bjornafjorden")]
+                         + [("kinetosis/CarRoute-v0", route) for route in
+                            ("choice_long_smooth", "choice_rough_shortcut", "choice_short_curvy")])
+def test_baseline_driver_completes_shipped_routes_in_lane(env_id, route):
+    info, worst_offset, length = _drive_baseline(env_id, route)
     assert info["termination_reason"] == "route_end"
-    assert info["position"] == pytest.approx(simulation.route.length, abs=3.0)
-    assert worst_offset < 0.5 * simulation.config.termination.lane_margin
+    assert info["position"] == pytest.approx(length, abs=5.0)
+    assert worst_offset < 0.5 * 1.5  # half the lane margin
