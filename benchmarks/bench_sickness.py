@@ -63,14 +63,13 @@ def median_kinematics_us(n_vehicles: int, n_occupants: int, n_samples: int, repe
 
 
 def median_vision_us(n_vehicles: int, n_samples: int, dt: float, steps: int,
-                     refresh_every: int = 1) -> tuple[float, float, float, float]:
+                     refresh_every: int = 1) -> tuple[float, float, float, float, float]:
     """µs per 0.1-s step of the Salter vision part: shares + anticipation, and the SalterMeter update.
 
     N saloons drive a 300 m radius arc at 25 km/h from the route start, with small roll/pitch/heave motion and the
     four occupants reading (gaze down, line sweeps). With ``refresh_every`` k > 1 the shares and anticipation are
-    recomputed every k-th step and held in between (the vision cost is then the mean over the steps after the first
-    fifth, not the median).
-    Returns (vision µs, meter µs (median), cache hit rate, cold-step µs).
+    recomputed every k-th step and held in between. Returns (vision µs median, vision µs mean over the steps after
+    the first fifth (compare this between refresh intervals), meter µs median, cache hit rate, cold-step µs).
     """
     rng = np.random.default_rng(2)
     cabin = load_cabin("saloon")
@@ -104,8 +103,8 @@ def median_vision_us(n_vehicles: int, n_samples: int, dt: float, steps: int,
             meter_times.append(end - middle)
     hit_rate = camera.cache_hits / max(1, camera.cache_hits + camera.cache_misses)
     steady = vision_times[len(vision_times) // 5:]  # after the first fifth, which fills the per-view ray tables
-    vision = np.median(vision_times) if refresh_every == 1 else np.mean(steady)
-    return 1e6 * float(vision), 1e6 * float(np.median(meter_times)), hit_rate, cold
+    return (1e6 * float(np.median(vision_times)), 1e6 * float(np.mean(steady)), 1e6 * float(np.median(meter_times)),
+            hit_rate, cold)
 
 
 def median_drive_step_us(n_vehicles: int, steps: int) -> float:
@@ -155,20 +154,24 @@ def main() -> None:
     kinematics = median_kinematics_us(args.vehicles, args.occupants, args.samples, args.repeats)
     print(f"occupant_motion, {args.vehicles} vehicles x {3 * args.occupants} points x {args.samples} substeps: "
           f"{kinematics:10.1f} us/step")
-    vision, salter, hit_rate, cold = median_vision_us(args.vehicles, args.samples, args.dt, args.vision_steps)
+    vision, vision_mean, salter, hit_rate, cold = median_vision_us(args.vehicles, args.samples, args.dt,
+                                                                   args.vision_steps)
     members = args.vehicles * 4
     print(f"Salter vision, {args.vehicles} saloons x 4 occupants, {args.vision_steps} steps (64x48 px, 43 deg):")
     print(f"  shares + anticipation: {vision:10.1f} us/step  ({vision / args.vehicles:.2f} us per vehicle; "
           f"cache hit rate {100 * hit_rate:.1f} %; first, cold step {cold / 1e3:.0f} ms)")
     print(f"  SalterMeter update   : {salter:10.1f} us/step  ({1e3 * salter / (members * args.samples):.1f} ns "
           f"per occupant-sample)")
-    held, _, _, _ = median_vision_us(args.vehicles, args.samples, args.dt, args.vision_steps, args.vision_every)
-    print(f"  vision refreshed every {args.vision_every} steps: {held:10.1f} us/step (mean)")
+    _, held, _, _, _ = median_vision_us(args.vehicles, args.samples, args.dt, args.vision_steps, args.vision_every)
+    print(f"  vision, mean over steps: every step {vision_mean:10.1f} us/step, refreshed every {args.vision_every} "
+          f"steps {held:10.1f} us/step")
     drive = median_drive_step_us(args.vehicles, args.drive_steps)
     print(f"DriveSimulation.step, {args.vehicles} saloons x 4 occupants: {drive:10.1f} us/step "
           f"({drive / args.vehicles:.1f} us per vehicle)")
-    print(f"  vision / env step: {100 * vision / drive:5.1f} %   (refreshed every {args.vision_every}: "
-          f"{100 * held / drive:5.1f} %; with the SalterMeter: {100 * (vision + salter) / drive:5.1f} %; budget 20 %)")
+    print(f"  vision / env step (medians): {100 * vision / drive:5.1f} %; with the SalterMeter: "
+          f"{100 * (vision + salter) / drive:5.1f} %; budget 20 %")
+    print(f"  vision / env step (means): every step {100 * vision_mean / drive:5.1f} %, refreshed every "
+          f"{args.vision_every} steps {100 * held / drive:5.1f} %")
 
 
 if __name__ == "__main__":

@@ -415,7 +415,7 @@ def render_figure(config: CaseStudyConfig, setup: StudySetup, result: StudyResul
         y = np.array([seat.h_point[1] for seat in result.seats])
         points = axes.scatter(x, y, c=final, s=260, cmap="viridis", edgecolors="k", zorder=3)
         for x_value, y_value, value in zip(x, y, final, strict=True):
-            axes.annotate(f"{value:.1f}", (x_value, y_value), textcoords="offset points", xytext=(0, 12),
+            axes.annotate(f"{value:.2f}", (x_value, y_value), textcoords="offset points", xytext=(0, 12),
                           ha="center", fontsize=8)
         figure.colorbar(points, ax=axes, label="predicted MISC at the end (Salter)")
         axes.set_aspect("equal")
