@@ -196,13 +196,10 @@ _U_ROAD, _U_ROAD_RATE, _U_FORCE, _N_U = _N_X, _N_X + 4, _N_X + 8, _N_X + 13
 # u); contact and seat rows on q (11 x 8): columns 0-3 k_t J_contact, columns 4-7 e_seat − J_seat base. The width
 # pads 22 to a multiple of the 4-double SIMD width (zero columns); the q̈ block uses the first half (11 + 1 pad).
 _M_RIDE, _M_ACCEL, _M_POINTS, _N_M_ROWS, _M_WIDTH = 0, _N_U, 2 * _N_U, 2 * _N_U + _N_Q, 24
+_COLUMNS_PER_PASS = 7  # columns of u added per pass over the outputs (divides _N_U = 35)
 # Kernel scalar vector: the named scalars above, then per wheel static load [N], k_t [N/m], C_α [N/rad].
 _S_STATIC, _S_TYRE, _S_CORNERING, _N_KERNEL_SCALARS = _N_SCALARS, _N_SCALARS + 4, _N_SCALARS + 8, _N_SCALARS + 12
-# Columns of the packed kernel output (N, [n,] 28), viewed as the ChassisOutputs fields.
-_OUTPUT_COLUMNS = {"speed": 0, "lateral_velocity": 1, "yaw_rate": 2, "accel_cog": slice(3, 6),
-                   "angular_velocity": slice(6, 9), "angular_acceleration": slice(9, 12), "roll": 12, "pitch": 13,
-                   "seat_heave": slice(14, 14 + _N_SEATS), "seat_heave_accel": slice(18, 18 + _N_SEATS),
-                   "wheel_loads": slice(22, 26), "slip_angles": slice(26, 28)}
+# Columns of the packed kernel output (N, [n,] 28): v_x, v_y, ω_z, then the first column of each ChassisOutputs field.
 _O_ACCEL, _O_ANGULAR_VELOCITY, _O_ANGULAR_ACCEL, _O_ROLL, _O_PITCH = 3, 6, 9, 12, 13
 _O_SEAT, _O_SEAT_ACCEL, _O_LOADS, _O_SLIPS, _N_OUTPUT_COLUMNS = 14, 18, 22, 26, 28
 
@@ -358,14 +355,17 @@ class Bus:
 
     def _check(self, state: np.ndarray, inputs: ChassisInputs, dt: float, sequence: bool) -> tuple[int, ...]:
         """Leading shape (N,) or (N, n) of the inputs; raises naming the field whose shape is wrong."""
-        shapes = (np.shape(inputs.steer), np.shape(inputs.axle_force_x), np.shape(inputs.road_z),
-                  np.shape(inputs.road_zdot), np.shape(inputs.ground_vy), np.shape(inputs.aero),
-                  np.shape(inputs.grade))
+        try:  # attribute lookups: a fifth of the cost of np.shape, which matters for single-bus calls
+            shapes = (inputs.steer.shape, inputs.axle_force_x.shape, inputs.road_z.shape, inputs.road_zdot.shape,
+                      inputs.ground_vy.shape, inputs.aero.shape, inputs.grade.shape)
+        except AttributeError:  # array-likes without a shape (nested lists)
+            shapes = tuple(np.shape(getattr(inputs, name)) for name in _INPUT_ORDER)
         lead = shapes[0]
         if shapes != (lead, lead + (2,), lead + (4,), lead + (4,), lead, lead + (6,), lead) or len(lead) != (
                 2 if sequence else 1):
             lead = inputs.check(self.n_axles, self.n_wheels, sequence=sequence)  # raises, naming the field
-        if np.shape(state) != (lead[0], _N_X + 3):
+        state_shape = state.shape if isinstance(state, np.ndarray) else np.shape(state)
+        if state_shape != (lead[0], _N_X + 3):
             raise ValueError(f"state: shape {np.shape(state)}, expected ({lead[0]}, {self.n_states}) "
                              "to match the inputs")
         if not dt > 0:
@@ -399,7 +399,14 @@ class Bus:
                np.ascontiguousarray(inputs.ground_vy, dtype=np.float64),
                np.ascontiguousarray(inputs.aero, dtype=np.float64),
                np.ascontiguousarray(inputs.grade, dtype=np.float64), matrices, self._kernel_scalars, packed)
-        return new_state, ChassisOutputs(**{name: packed[..., column] for name, column in _OUTPUT_COLUMNS.items()})
+        return new_state, ChassisOutputs(
+            speed=packed[..., 0], lateral_velocity=packed[..., 1], yaw_rate=packed[..., 2],
+            accel_cog=packed[..., _O_ACCEL:_O_ANGULAR_VELOCITY],
+            angular_velocity=packed[..., _O_ANGULAR_VELOCITY:_O_ANGULAR_ACCEL],
+            angular_acceleration=packed[..., _O_ANGULAR_ACCEL:_O_ROLL], roll=packed[..., _O_ROLL],
+            pitch=packed[..., _O_PITCH], seat_heave=packed[..., _O_SEAT:_O_SEAT_ACCEL],
+            seat_heave_accel=packed[..., _O_SEAT_ACCEL:_O_LOADS], wheel_loads=packed[..., _O_LOADS:_O_SLIPS],
+            slip_angles=packed[..., _O_SLIPS:_N_OUTPUT_COLUMNS])
 
     # ----- reference path (plain numpy, vectorised over vehicles) -----
 
@@ -486,19 +493,49 @@ class Bus:
 
 
 @njit(cache=True, fastmath=False, boundscheck=False, inline="always")
-def _held_forces(u, speed, lateral, yaw_rate, steer, cos_d, sin_d, sin_grade, fx_front, fx_rear, ground_vy, aero,
+def _add_gain_product(matrices, first_row, u, out):
+    """out[r] += Σ_j matrices[first_row + j, r] u[j] for r < len(out) and j < _N_U (a transposed gain times u).
+
+    Each sum runs j = 0, 1, ... as in a plain loop (the same bits), but seven columns are added per pass over
+    ``out``: at these sizes the set-up of each vectorised pass over r costs more than its arithmetic. The bound
+    on r is read from ``out`` at run time: with a compile-time bound LLVM unrolls the loop into scalar code.
+    """
+    width = out.shape[0]
+    for j in range(first_row, first_row + _N_U, _COLUMNS_PER_PASS):
+        offset = j - first_row
+        u0, u1, u2, u3 = u[offset], u[offset + 1], u[offset + 2], u[offset + 3]
+        u4, u5, u6 = u[offset + 4], u[offset + 5], u[offset + 6]
+        for r in range(width):
+            out[r] = ((((((out[r] + matrices[j, r] * u0) + matrices[j + 1, r] * u1) + matrices[j + 2, r] * u2)
+                        + matrices[j + 3, r] * u3) + matrices[j + 4, r] * u4) + matrices[j + 5, r] * u5) \
+                + matrices[j + 6, r] * u6
+
+
+@njit(cache=True, fastmath=False, boundscheck=False, inline="always")
+def _point_sums(matrices, column, q):
+    """Σ_j matrices[_M_POINTS + j, column + c] q[j] over the 11 coordinates, for c = 0..3 (in registers)."""
+    sum_0 = sum_1 = sum_2 = sum_3 = 0.0
+    for j in range(_N_Q):
+        row = _M_POINTS + j
+        q_j = q[j]
+        sum_0 += matrices[row, column] * q_j
+        sum_1 += matrices[row, column + 1] * q_j
+        sum_2 += matrices[row, column + 2] * q_j
+        sum_3 += matrices[row, column + 3] * q_j
+    return sum_0, sum_1, sum_2, sum_3
+
+
+@njit(cache=True, fastmath=False, boundscheck=False, inline="always")
+def _held_forces(u, speed, lateral, yaw_rate, steer, cos_d, sin_d, sin_grade, fx_front, fx_rear, ground_vy, wind,
                  matrices, s, loads, slips):
     """Compiled twin of ``Bus._evaluate`` for one vehicle at one instant.
 
-    Reads x and ξ from the work vector ``u``, fills ``loads`` (4) and ``slips`` (2), writes the held forces Q
-    into ``u[_U_FORCE:]`` and returns (a_x, a_y, ω̇_z) [m/s², m/s², rad/s²].
+    Reads x and ξ from the work vector ``u`` and the wind loads (6) from ``wind``, fills ``loads`` (4) and
+    ``slips`` (2), writes the held forces Q into ``u[_U_FORCE:]`` and returns (a_x, a_y, ω̇_z) [m/s², m/s², rad/s²].
     """
+    contact = _point_sums(matrices, 0, u)  # k_t z_contact per wheel
     for w in range(4):  # static + tyre deflection force k_t (ξ − z_contact)
-        loads[w] = s[_S_STATIC + w] + s[_S_TYRE + w] * u[_U_ROAD + w]
-    for j in range(_N_Q):
-        q_j = u[j]
-        for w in range(4):
-            loads[w] -= matrices[_M_POINTS + j, w] * q_j
+        loads[w] = s[_S_STATIC + w] - contact[w] + s[_S_TYRE + w] * u[_U_ROAD + w]
     slip_speed = max(speed, s[_MIN_SLIP_SPEED])
     relative_vy = lateral - ground_vy
     slips[0] = steer - (relative_vy + s[_LF] * yaw_rate) / slip_speed
@@ -509,92 +546,81 @@ def _held_forces(u, speed, lateral, yaw_rate, steer, cos_d, sin_d, sin_grade, fx
                + brush_lateral_force_scalar(slips[1], loads[3], s[_S_CORNERING + 3], s[_FRICTION]))
     drag = s[_DRAG] * speed * abs(speed)
     rolling = s[_ROLLING] * s[_MASS] * s[_GRAVITY] if speed > 0.0 else 0.0
-    aero_x = aero[0] - drag
+    aero_x = wind[0] - drag
     specific_x = (fx_front * cos_d - fy_front * sin_d + fx_rear + aero_x - rolling) / s[_MASS]
     accel_x = specific_x - s[_GRAVITY] * sin_grade
     front_lateral = fy_front * cos_d + fx_front * sin_d
-    accel_y = (front_lateral + fy_rear + aero[1]) / s[_MASS]  # eq. 39 with total mass
-    yaw_accel = (s[_LF] * front_lateral - s[_LR] * fy_rear + aero[5]) / s[_YAW_INERTIA]  # eq. 40
-    u[_U_FORCE] = aero[2]  # Q on the coordinates _FORCE_COORDINATES: heave, roll, pitch, front and rear axle roll
-    u[_U_FORCE + 1] = (s[_ROLL_DEPTH] * (s[_SPRUNG] * accel_y - aero[1]) + aero[3]
-                       - aero[2] * s[_ROLL_DEPTH] * u[_ROLL])
-    u[_U_FORCE + 2] = -s[_PITCH_DEPTH] * (s[_SPRUNG] * specific_x - aero_x) + aero[4]
+    accel_y = (front_lateral + fy_rear + wind[1]) / s[_MASS]  # eq. 39 with total mass
+    yaw_accel = (s[_LF] * front_lateral - s[_LR] * fy_rear + wind[5]) / s[_YAW_INERTIA]  # eq. 40
+    u[_U_FORCE] = wind[2]  # Q on the coordinates _FORCE_COORDINATES: heave, roll, pitch, front and rear axle roll
+    u[_U_FORCE + 1] = (s[_ROLL_DEPTH] * (s[_SPRUNG] * accel_y - wind[1]) + wind[3]
+                       - wind[2] * s[_ROLL_DEPTH] * u[_ROLL])
+    u[_U_FORCE + 2] = -s[_PITCH_DEPTH] * (s[_SPRUNG] * specific_x - aero_x) + wind[4]
     u[_U_FORCE + 3] = s[_HRC_F] * fy_front
     u[_U_FORCE + 4] = s[_HRC_R] * fy_rear
     return accel_x, accel_y, yaw_accel
 
 
 @njit(cache=True, fastmath=False, boundscheck=False, inline="always")
-def _bus_step(row, steer, fx_front, fx_rear, road_z, road_zdot, ground_vy, aero, grade, dt, matrices, s, out,
-              u, new_x, q_accel, loads, slips):
-    """One substep of one bus: same arithmetic as one step of ``Bus.reference_substeps``.
+def _bus_step(state, i, k, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade, dt, matrices, s, out,
+              u, new_x, q_accel, wind, loads, slips):
+    """Substep ``k`` of bus ``i``: same arithmetic as one step of ``Bus.reference_substeps``.
 
-    Advances the state ``row`` (25) in place and writes the packed outputs (28) into ``out``; ``u`` (35),
-    ``new_x`` (_M_WIDTH), ``q_accel`` (_M_WIDTH / 2), ``loads`` (4) and ``slips`` (2) are scratch. The column sums
-    run to the scratch lengths, read at run time: with a compile-time bound LLVM unrolls them into scalar code,
-    with this one it vectorises them (same order of additions, so the same bits).
+    Advances ``state[i]`` in place and writes the packed outputs into ``out[i, k]``; inputs are indexed
+    [i, k, ...] in place (no views, whose reference counting would cost more than the copies). ``u`` (35),
+    ``new_x`` (_M_WIDTH), ``q_accel`` (_M_WIDTH / 2), ``wind`` (6), ``loads`` (4) and ``slips`` (2) are scratch.
     """
-    width, accel_width = new_x.shape[0], q_accel.shape[0]
     for j in range(_N_X):
-        u[j] = row[j]
+        u[j] = state[i, j]
     for w in range(4):
-        u[_U_ROAD + w] = road_z[w]
-        u[_U_ROAD_RATE + w] = road_zdot[w]
-    speed, lateral, yaw_rate = row[_N_X], row[_N_X + 1], row[_N_X + 2]
-    cos_d, sin_d = np.cos(steer), np.sin(steer)
-    sin_grade = grade / np.sqrt(1.0 + grade * grade)
-    accel_x, accel_y, yaw_accel = _held_forces(u, speed, lateral, yaw_rate, steer, cos_d, sin_d, sin_grade,
-                                               fx_front, fx_rear, ground_vy, aero, matrices, s, loads, slips)
+        u[_U_ROAD + w] = road_z[i, k, w]
+        u[_U_ROAD_RATE + w] = road_zdot[i, k, w]
+    for c in range(6):
+        wind[c] = aero[i, k, c]
+    speed, lateral, yaw_rate = state[i, _N_X], state[i, _N_X + 1], state[i, _N_X + 2]
+    steer_k, fx_front, fx_rear, ground_vy_k = steer[i, k], axle_force_x[i, k, 0], axle_force_x[i, k, 1], ground_vy[i, k]
+    cos_d, sin_d = np.cos(steer_k), np.sin(steer_k)
+    sin_grade = grade[i, k] / np.sqrt(1.0 + grade[i, k] * grade[i, k])
+    accel_x, accel_y, yaw_accel = _held_forces(u, speed, lateral, yaw_rate, steer_k, cos_d, sin_d, sin_grade,
+                                               fx_front, fx_rear, ground_vy_k, wind, matrices, s, loads, slips)
     speed_rate = accel_x + lateral * yaw_rate
     lateral_rate = accel_y - speed * yaw_rate
-    for r in range(width):
-        new_x[r] = 0.0
-    for j in range(_N_U):  # exact ride step x' = Φ x + Γ_ξ ξ + Γ_ξ̇ ξ̇ + Γ_Q Q, summed column by column
-        u_j = u[j]
-        for r in range(width):
-            new_x[r] += matrices[_M_RIDE + j, r] * u_j
+    new_x[:] = 0.0
+    _add_gain_product(matrices, _M_RIDE, u, new_x)  # exact ride step x' = Φ x + Γ_ξ ξ + Γ_ξ̇ ξ̇ + Γ_Q Q
     speed = max(speed + dt * speed_rate, 0.0)
     lateral = lateral + dt * lateral_rate
     yaw_rate = yaw_rate + dt * yaw_accel
     for j in range(_N_X):
         u[j] = new_x[j]
-        row[j] = new_x[j]
-    row[_N_X], row[_N_X + 1], row[_N_X + 2] = speed, lateral, yaw_rate
+        state[i, j] = new_x[j]
+    state[i, _N_X], state[i, _N_X + 1], state[i, _N_X + 2] = speed, lateral, yaw_rate
     for w in range(4):  # road at the end of the step (ramp)
-        u[_U_ROAD + w] = road_z[w] + dt * road_zdot[w]
-    accel_x, accel_y, yaw_accel = _held_forces(u, speed, lateral, yaw_rate, steer, cos_d, sin_d, sin_grade,
-                                               fx_front, fx_rear, ground_vy, aero, matrices, s, loads, slips)
-    for r in range(accel_width):
-        q_accel[r] = 0.0
-    for j in range(_N_U):  # q̈ = A[n:] x + B[n:] [ξ, ξ̇, Q] at the end of the step
-        u_j = u[j]
-        for r in range(accel_width):
-            q_accel[r] += matrices[_M_ACCEL + j, r] * u_j
-    out[0], out[1], out[2] = speed, lateral, yaw_rate
-    out[_O_ACCEL] = accel_x + s[_PITCH_DEPTH] * q_accel[_PITCH]
-    out[_O_ACCEL + 1] = accel_y - s[_ROLL_DEPTH] * q_accel[_ROLL]
-    out[_O_ACCEL + 2] = q_accel[0]
-    out[_O_ANGULAR_VELOCITY] = new_x[_N_Q + _ROLL]
-    out[_O_ANGULAR_VELOCITY + 1] = new_x[_N_Q + _PITCH]
-    out[_O_ANGULAR_VELOCITY + 2] = yaw_rate
-    out[_O_ANGULAR_ACCEL] = q_accel[_ROLL]
-    out[_O_ANGULAR_ACCEL + 1] = q_accel[_PITCH]
-    out[_O_ANGULAR_ACCEL + 2] = yaw_accel
-    out[_O_ROLL] = new_x[_ROLL]
-    out[_O_PITCH] = new_x[_PITCH]
+        u[_U_ROAD + w] = road_z[i, k, w] + dt * road_zdot[i, k, w]
+    accel_x, accel_y, yaw_accel = _held_forces(u, speed, lateral, yaw_rate, steer_k, cos_d, sin_d, sin_grade,
+                                               fx_front, fx_rear, ground_vy_k, wind, matrices, s, loads, slips)
+    q_accel[:] = 0.0
+    _add_gain_product(matrices, _M_ACCEL, u, q_accel)  # q̈ = A[n:] x + B[n:] [ξ, ξ̇, Q] at the end of the step
+    out[i, k, 0], out[i, k, 1], out[i, k, 2] = speed, lateral, yaw_rate
+    out[i, k, _O_ACCEL] = accel_x + s[_PITCH_DEPTH] * q_accel[_PITCH]
+    out[i, k, _O_ACCEL + 1] = accel_y - s[_ROLL_DEPTH] * q_accel[_ROLL]
+    out[i, k, _O_ACCEL + 2] = q_accel[0]
+    out[i, k, _O_ANGULAR_VELOCITY] = new_x[_N_Q + _ROLL]
+    out[i, k, _O_ANGULAR_VELOCITY + 1] = new_x[_N_Q + _PITCH]
+    out[i, k, _O_ANGULAR_VELOCITY + 2] = yaw_rate
+    out[i, k, _O_ANGULAR_ACCEL] = q_accel[_ROLL]
+    out[i, k, _O_ANGULAR_ACCEL + 1] = q_accel[_PITCH]
+    out[i, k, _O_ANGULAR_ACCEL + 2] = yaw_accel
+    out[i, k, _O_ROLL] = new_x[_ROLL]
+    out[i, k, _O_PITCH] = new_x[_PITCH]
+    seat_heave = _point_sums(matrices, 4, new_x)  # (e_seat − J_seat base) q
+    seat_heave_accel = _point_sums(matrices, 4, q_accel)  # (e_seat − J_seat base) q̈
     for seat in range(_N_SEATS):
-        out[_O_SEAT + seat] = 0.0
-        out[_O_SEAT_ACCEL + seat] = 0.0
-    for j in range(_N_Q):  # (e_seat − J_seat base) applied to q and q̈
-        q_j = new_x[j]
-        q_accel_j = q_accel[j]
-        for seat in range(_N_SEATS):
-            out[_O_SEAT + seat] += matrices[_M_POINTS + j, 4 + seat] * q_j
-            out[_O_SEAT_ACCEL + seat] += matrices[_M_POINTS + j, 4 + seat] * q_accel_j
+        out[i, k, _O_SEAT + seat] = seat_heave[seat]
+        out[i, k, _O_SEAT_ACCEL + seat] = seat_heave_accel[seat]
     for w in range(4):
-        out[_O_LOADS + w] = loads[w]
-    out[_O_SLIPS] = slips[0]
-    out[_O_SLIPS + 1] = slips[1]
+        out[i, k, _O_LOADS + w] = loads[w]
+    out[i, k, _O_SLIPS] = slips[0]
+    out[i, k, _O_SLIPS + 1] = slips[1]
 
 
 @njit(cache=True, fastmath=False, boundscheck=False)
@@ -603,21 +629,17 @@ def _bus_kernel(state, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, ae
     n_vehicles, n_steps = steer.shape
     width = matrices.shape[1]
     u, new_x, q_accel = np.empty(_N_U), np.empty(width), np.empty(width // 2)
-    loads, slips = np.empty(4), np.empty(2)
+    wind, loads, slips = np.empty(6), np.empty(4), np.empty(2)
     for i in range(n_vehicles):
-        row = state[i]
         for k in range(n_steps):
-            _bus_step(row, steer[i, k], axle_force_x[i, k, 0], axle_force_x[i, k, 1], road_z[i, k], road_zdot[i, k],
-                      ground_vy[i, k], aero[i, k], grade[i, k], dt, matrices, s, out[i, k],
-                      u, new_x, q_accel, loads, slips)
+            _bus_step(state, i, k, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade, dt, matrices, s,
+                      out, u, new_x, q_accel, wind, loads, slips)
 
 
 @njit(cache=True, fastmath=False, boundscheck=False)
 def _bus_kernel_single(state, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade, matrices, s, out):
     """One substep of every bus: inputs (N, ...), packed outputs (N, 28); ``state`` advanced in place."""
-    width = matrices.shape[1]
-    u, new_x, q_accel = np.empty(_N_U), np.empty(width), np.empty(width // 2)
-    loads, slips = np.empty(4), np.empty(2)
-    for i in range(steer.shape[0]):
-        _bus_step(state[i], steer[i], axle_force_x[i, 0], axle_force_x[i, 1], road_z[i], road_zdot[i], ground_vy[i],
-                  aero[i], grade[i], dt, matrices, s, out[i], u, new_x, q_accel, loads, slips)
+    n = steer.shape[0]
+    _bus_kernel(state, dt, steer.reshape((n, 1)), axle_force_x.reshape((n, 1, 2)), road_z.reshape((n, 1, 4)),
+                road_zdot.reshape((n, 1, 4)), ground_vy.reshape((n, 1)), aero.reshape((n, 1, 6)),
+                grade.reshape((n, 1)), matrices, s, out.reshape((n, 1, _N_OUTPUT_COLUMNS)))
