@@ -86,9 +86,8 @@ from __future__ import annotations
 
 from typing import Any
 
-import gymnasium as gym
 from kinetosis.envs.drive import OccupantConfig, ScenarioConfig
-from kinetosis.envs.drive_env import DriveEpisode, build_scenario, check_render_mode, make_vector_env
+from kinetosis.envs.drive_env import build_scenario, make_env_class, make_vector_env
 
 DEFAULT_SCENARIO = ScenarioConfig()
 """The bus defaults: ``bus_intercity`` with the diesel coach powertrain on ``bjornafjorden`` in the 1-year storm."""
@@ -103,32 +102,8 @@ def bus_scenario(scenario: ScenarioConfig | str | None = None, *, storm: str | N
                           action_mode=action_mode, occupants=occupants, reward=reward, **overrides)
 
 
-class BusBridgeEnv(gym.Env):
-    """Gymnasium env ``kinetosis/BusBridge-v0``; see the module docstring."""
-
-    metadata = {"render_modes": []}
-
-    def __init__(self, scenario: ScenarioConfig | str | None = None, *, render_mode: str | None = None,
-                 record_signals: bool = False, **arguments: Any) -> None:
-        check_render_mode(render_mode)
-        self.render_mode = render_mode
-        self.episode = DriveEpisode(bus_scenario(scenario, **arguments), record_signals)
-        self.action_space = self.episode.action_space
-        self.observation_space = self.episode.observation_space
-
-    @property
-    def simulation(self):
-        """The underlying batched simulation (N = 1)."""
-        return self.episode.simulation
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Start an episode (``seed`` restarts the episode-seed sequence)."""
-        super().reset(seed=seed)
-        return self.episode.reset(seed)
-
-    def step(self, action):
-        """One 0.1-s policy step."""
-        return self.episode.step(action)
+BusBridgeEnv = make_env_class("BusBridgeEnv", "kinetosis/BusBridge-v0", bus_scenario, __name__)
+"""Gymnasium env ``kinetosis/BusBridge-v0``; see the module docstring."""
 
 
 bus_bridge_vector_env = make_vector_env(DEFAULT_SCENARIO)

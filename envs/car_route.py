@@ -66,9 +66,8 @@ from __future__ import annotations
 
 from typing import Any
 
-import gymnasium as gym
 from kinetosis.envs.drive import OccupantConfig, ScenarioConfig
-from kinetosis.envs.drive_env import DriveEpisode, build_scenario, check_render_mode, make_vector_env
+from kinetosis.envs.drive_env import build_scenario, make_env_class, make_vector_env
 from kinetosis.envs.reward import RewardWeights
 
 CAR_REWARD_WEIGHTS = RewardWeights(time=-0.01, msdv=-0.1, comfort=-0.02, lane=-3.0, energy=-3.0, speed_excess=-1.0)
@@ -106,32 +105,8 @@ def car_scenario(scenario: ScenarioConfig | str | None = None, *, vehicle: str |
                           action_mode=action_mode, occupants=occupants, reward=reward, **overrides)
 
 
-class CarRouteEnv(gym.Env):
-    """Gymnasium env ``kinetosis/CarRoute-v0``; see the module docstring."""
-
-    metadata = {"render_modes": []}
-
-    def __init__(self, scenario: ScenarioConfig | str | None = None, *, render_mode: str | None = None,
-                 record_signals: bool = False, **arguments: Any) -> None:
-        check_render_mode(render_mode)
-        self.render_mode = render_mode
-        self.episode = DriveEpisode(car_scenario(scenario, **arguments), record_signals)
-        self.action_space = self.episode.action_space
-        self.observation_space = self.episode.observation_space
-
-    @property
-    def simulation(self):
-        """The underlying batched simulation (N = 1)."""
-        return self.episode.simulation
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Start an episode (``seed`` restarts the episode-seed sequence)."""
-        super().reset(seed=seed)
-        return self.episode.reset(seed)
-
-    def step(self, action):
-        """One 0.1-s policy step."""
-        return self.episode.step(action)
+CarRouteEnv = make_env_class("CarRouteEnv", "kinetosis/CarRoute-v0", car_scenario, __name__)
+"""Gymnasium env ``kinetosis/CarRoute-v0``; see the module docstring."""
 
 
 car_route_vector_env = make_vector_env(DEFAULT_SCENARIO)

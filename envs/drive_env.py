@@ -90,6 +90,12 @@ def batch_info(simulation: DriveSimulation, reason: np.ndarray | None, terms: di
                                                                            else np.zeros(n, dtype=int))],
                                        dtype=object),
     }
+    if simulation.sickness is not None:  # per occupant (N, M), only for the meters that are on
+        if simulation.sickness.svc is not None:
+            info["svc_msi"] = simulation.sickness.svc_msi
+        if simulation.sickness.salter is not None:
+            info["salter_misc"] = simulation.sickness.salter_misc
+            info["salter_time_to_misc6"] = simulation.sickness.time_to_misc_threshold
     if terms is not None:
         info["reward_terms"] = {name: value.copy() for name, value in terms.items()}
     if record_signals and simulation.last_occupant_table is not None:
@@ -264,7 +270,41 @@ def make_vector_env(default: ScenarioConfig):
     return vector_entry_point
 
 
-def check_render_mode(render_mode: str | None) -> None:
-    """The envs render nothing themselves (reports and plots come from ``kinetosis evaluate``)."""
-    if render_mode is not None:
-        raise ConfigError(f"render_mode {render_mode!r}: kinetosis envs have no render modes (use None)")
+def make_env_class(class_name: str, env_id: str, scenario_builder, module: str) -> type[gym.Env]:
+    """The ``gymnasium.Env`` class of one env id: a thin face over :class:`DriveEpisode`.
+
+    ``scenario_builder(scenario, **arguments)`` turns the constructor's arguments into the
+    :class:`ScenarioConfig` (``bus_bridge.bus_scenario``, ``car_route.car_scenario``). Both envs share
+    this one body; their modules hold the docstrings with the action and observation tables.
+    """
+
+    class DriveEnv(gym.Env):
+        metadata = {"render_modes": []}
+
+        def __init__(self, scenario: ScenarioConfig | str | None = None, *, render_mode: str | None = None,
+                     record_signals: bool = False, **arguments: Any) -> None:
+            if render_mode is not None:  # reports and plots come from `kinetosis evaluate`
+                raise ConfigError(f"render_mode {render_mode!r}: kinetosis envs have no render modes (use None)")
+            self.render_mode = render_mode
+            self.episode = DriveEpisode(scenario_builder(scenario, **arguments), record_signals)
+            self.action_space = self.episode.action_space
+            self.observation_space = self.episode.observation_space
+
+        @property
+        def simulation(self) -> DriveSimulation:
+            """The underlying batched simulation (N = 1)."""
+            return self.episode.simulation
+
+        def reset(self, *, seed: int | None = None, options: dict | None = None):
+            """Start an episode (``seed`` restarts the episode-seed sequence)."""
+            super().reset(seed=seed)
+            return self.episode.reset(seed)
+
+        def step(self, action):
+            """One 0.1-s policy step."""
+            return self.episode.step(action)
+
+    DriveEnv.__name__ = DriveEnv.__qualname__ = class_name
+    DriveEnv.__module__ = module
+    DriveEnv.__doc__ = f"Gymnasium env ``{env_id}``; see the docstring of :mod:`{module}`."
+    return DriveEnv
