@@ -1,9 +1,11 @@
 """Vehicle throughput: vehicle-substeps per second at the physics step dt = 5 ms (one core).
 
-Run: ``.venv/bin/python benchmarks/bench_vehicles.py [--repeats 5]``. Each case runs ``calls``
-calls of ``substeps`` with ``steps`` substeps each (the env runs 20 per 0.1-s policy step) on
-random road and steering inputs, and prints the median over repeats beside its target. Add a row
-to ``CASES`` for another vehicle (any object with the ``VehicleModel`` protocol).
+Run: ``.venv/bin/python benchmarks/bench_vehicles.py [--repeats 5] [--clock cpu]``. Each case runs
+``calls`` calls of ``substeps`` with ``steps`` substeps each (the env runs 20 per 0.1-s policy step;
+``steps/call`` 1 calls ``substep``) on random road and steering inputs, and prints the median over
+repeats beside its target. ``--clock cpu`` times with this thread's CPU time instead of the wall
+clock, so that on a shared machine the figure is the cost on one core, not the share of it this
+process got. Add a row to ``CASES`` for another vehicle (any object with the ``VehicleModel`` protocol).
 """
 
 from __future__ import annotations
@@ -55,7 +57,7 @@ def random_inputs(vehicle, n, steps, rng) -> ChassisInputs:
     return inputs
 
 
-def measure(case: Case, repeats: int, seconds: float) -> float:
+def measure(case: Case, repeats: int, seconds: float, clock: Callable[[], float] = time.perf_counter) -> float:
     vehicle = case.make_vehicle()
     rng = np.random.default_rng(0)
     inputs = random_inputs(vehicle, case.n_vehicles, case.steps, rng)
@@ -74,20 +76,20 @@ def measure(case: Case, repeats: int, seconds: float) -> float:
     state = call(state)  # compile / warm caches
     calls = 1
     while True:  # calibrate the number of calls to about `seconds` per repeat
-        start = time.perf_counter()
+        start = clock()
         for _ in range(calls):
             call(state)
-        elapsed = time.perf_counter() - start
+        elapsed = clock() - start
         if elapsed > seconds / 4:
             break
         calls *= 4
     calls = max(1, int(calls * seconds / elapsed))
     rates = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = clock()
         for _ in range(calls):
             call(state)
-        rates.append(calls * case.steps * case.n_vehicles / (time.perf_counter() - start))
+        rates.append(calls * case.steps * case.n_vehicles / (clock() - start))
     return float(np.median(rates))
 
 
@@ -95,10 +97,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--seconds", type=float, default=0.5, help="time per repeat [s]")
+    parser.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                        help="wall clock, or this thread's CPU time (the cost on one core of a shared machine)")
     args = parser.parse_args()
+    clock = time.perf_counter if args.clock == "wall" else time.thread_time
+    print(f"clock: {args.clock}")
     print(f"{'vehicle':<10}{'path':<10}{'N':>6}{'steps/call':>12}{'substeps/s':>16}{'target':>14}{'ratio':>8}")
     for case in CASES:
-        rate = measure(case, args.repeats, args.seconds)
+        rate = measure(case, args.repeats, args.seconds, clock)
         print(f"{case.name:<10}{case.path:<10}{case.n_vehicles:>6}{case.steps:>12}{rate:>16,.0f}{case.target:>14,.0f}"
               f"{rate / case.target:>8.2f}")
 
