@@ -185,6 +185,7 @@ _N_Q = 11
 _INPUT_ORDER = ("steer", "axle_force_x", "road_z", "road_zdot", "ground_vy", "aero", "grade")
 _ROLL, _PITCH, _FRONT_ROLL, _REAR_ROLL = 1, 2, 4, 6
 _N_X = 2 * _N_Q
+_N_STATES = _N_X + 3  # x, then v_x, v_y, ω_z
 _N_SEATS = _N_Q - 7  # 11 coordinates = body (3) + two axles (2 each) + one heave per seat
 # The held forces Q act on these coordinates only (heave, roll, pitch, front and rear axle roll); the kernels
 # carry just these columns of the force gains, since the other entries of Q are always zero.
@@ -198,7 +199,7 @@ _U_ROAD, _U_ROAD_RATE, _U_FORCE, _N_U = _N_X, _N_X + 4, _N_X + 8, _N_X + 13
 _M_RIDE, _M_ACCEL, _M_POINTS, _N_M_ROWS, _M_WIDTH = 0, _N_U, 2 * _N_U, 2 * _N_U + _N_Q, 24
 _COLUMNS_PER_PASS = 7  # columns of u added per pass over the outputs (divides _N_U = 35)
 # Kernel scalar vector: the named scalars above, then per wheel static load [N], k_t [N/m], C_α [N/rad].
-_S_STATIC, _S_TYRE, _S_CORNERING, _N_KERNEL_SCALARS = _N_SCALARS, _N_SCALARS + 4, _N_SCALARS + 8, _N_SCALARS + 12
+_S_STATIC, _S_TYRE, _S_CORNERING = _N_SCALARS, _N_SCALARS + 4, _N_SCALARS + 8
 # Columns of the packed kernel output (N, [n,] 28): v_x, v_y, ω_z, then the first column of each ChassisOutputs field.
 _O_ACCEL, _O_ANGULAR_VELOCITY, _O_ANGULAR_ACCEL, _O_ROLL, _O_PITCH = 3, 6, 9, 12, 13
 _O_SEAT, _O_SEAT_ACCEL, _O_LOADS, _O_SLIPS, _N_OUTPUT_COLUMNS = 14, 18, 22, 26, 28
@@ -334,12 +335,12 @@ class Bus:
             road_rate_gain = np.ascontiguousarray(ramp.hold_gain[:, m : 2 * m] + ramp.ramp_gain[:, :m])
             force_gain = np.ascontiguousarray(ramp.hold_gain[:, 2 * m :])
             kernel = np.zeros((_N_M_ROWS, _M_WIDTH))
-            kernel[_M_RIDE:_M_ACCEL, :_N_X] = np.hstack([transition, road_gain, road_rate_gain,
-                                                  force_gain[:, _FORCE_COORDINATES]]).T
+            kernel[_M_RIDE:_M_ACCEL, :_N_X] = np.hstack(
+                [transition, road_gain, road_rate_gain, force_gain[:, _FORCE_COORDINATES]]).T
             acceleration_input = self._acceleration_input
-            kernel[_M_ACCEL:_M_POINTS, :_N_Q] = np.hstack([
-                self._acceleration_state, acceleration_input[:, : 2 * m],
-                acceleration_input[:, 2 * m + _FORCE_COORDINATES]]).T
+            kernel[_M_ACCEL:_M_POINTS, :_N_Q] = np.hstack(
+                [self._acceleration_state, acceleration_input[:, : 2 * m],
+                 acceleration_input[:, 2 * m + _FORCE_COORDINATES]]).T
             kernel[_M_POINTS:, : self._point_rows.shape[1]] = self._point_rows
             self._step_cache[key] = _StepMatrices(transition, road_gain, road_rate_gain, force_gain, kernel)
         return self._step_cache[key]
@@ -365,7 +366,7 @@ class Bus:
                 2 if sequence else 1):
             lead = inputs.check(self.n_axles, self.n_wheels, sequence=sequence)  # raises, naming the field
         state_shape = state.shape if isinstance(state, np.ndarray) else np.shape(state)
-        if state_shape != (lead[0], _N_X + 3):
+        if state_shape != (lead[0], _N_STATES):
             raise ValueError(f"state: shape {np.shape(state)}, expected ({lead[0]}, {self.n_states}) "
                              "to match the inputs")
         if not dt > 0:
@@ -389,7 +390,7 @@ class Bus:
                       lead: tuple[int, ...]) -> tuple[np.ndarray, ChassisOutputs]:
         """Run ``kernel`` on a copy of ``state``; the outputs are views of one packed (*lead, 28) array."""
         dt = float(dt)
-        matrices = self._step_cache[dt].kernel if dt in self._step_cache else self.step_matrices(dt).kernel
+        matrices = self.step_matrices(dt).kernel
         new_state = np.array(state, dtype=np.float64, order="C")
         packed = np.empty(lead + (_N_OUTPUT_COLUMNS,))
         kernel(new_state, dt, np.ascontiguousarray(inputs.steer, dtype=np.float64),
@@ -513,7 +514,10 @@ def _add_gain_product(matrices, first_row, u, out):
 
 @njit(cache=True, fastmath=False, boundscheck=False, inline="always")
 def _point_sums(matrices, column, q):
-    """Σ_j matrices[_M_POINTS + j, column + c] q[j] over the 11 coordinates, for c = 0..3 (in registers)."""
+    """Σ_j matrices[_M_POINTS + j, column + c] q[j] over the 11 coordinates for c = 0..3 (the four wheels or seats).
+
+    Four sums kept in registers: accumulated in an array, each addition would wait on a store-to-load round trip.
+    """
     sum_0 = sum_1 = sum_2 = sum_3 = 0.0
     for j in range(_N_Q):
         row = _M_POINTS + j
