@@ -37,8 +37,10 @@ import numpy as np
 from kinetosis.envs.comfort.meters import ComfortMeter, MSDVMeter
 from kinetosis.envs.comfort.metrics import resolve_preset
 from kinetosis.envs.config import FrozenModel, load_yaml, resolve_config
+from kinetosis.envs.fused import OccupantMeterChain
 from kinetosis.envs.occupants.points import OccupantPoint, OccupantPoints, occupant_motion
 from kinetosis.envs.reward import RewardWeights, aggregate_occupants, compute_reward
+from kinetosis.envs.sickness.occupant_meters import SicknessConfig, SicknessMeters
 from kinetosis.envs.vehicles.driver import Driver, DriverParams
 from kinetosis.envs.vehicles.powertrain import STATE_INDEX as POWERTRAIN_STATE
 from kinetosis.envs.vehicles.powertrain import Powertrain, load_powertrain_params
@@ -140,6 +142,7 @@ class ScenarioConfig(FrozenModel):
     driver: DriverParams | None = Field(None, description="driver gains; default: from the vehicle's wheelbase")
     termination: TerminationConfig = TerminationConfig()
     reward: RewardWeights = RewardWeights()
+    sickness: SicknessConfig = Field(SicknessConfig(), description="SVC and Salter meters per occupant (default off)")
 
     @model_validator(mode="after")
     def _consistent(self) -> ScenarioConfig:
@@ -152,6 +155,9 @@ class ScenarioConfig(FrozenModel):
         if not self.msdv_axes or len(set(self.msdv_axes)) != len(self.msdv_axes):
             raise ValueError(f"msdv_axes must be distinct axes among x, y, z, got {self.msdv_axes}")
         resolve_preset(self.comfort_preset)
+        for term, meter in (("svc_msi", self.sickness.svc), ("salter_misc", self.sickness.salter)):
+            if getattr(self.reward, term) != 0.0 and meter is None:
+                raise ValueError(f"reward.{term} is non-zero but its meter is off: set sickness.{term.split('_')[0]}")
         return self
 
     @property
@@ -260,6 +266,8 @@ class DriveSimulation:
         self._msdv_index = self._axis_indices(tuple(f"seat_{axis}" for axis in config.msdv_axes))
         self.msdv_meter = MSDVMeter(self.fs, (self.n, self.n_occupants, len(config.msdv_axes)))
         self.comfort_meter = ComfortMeter(self.fs, (self.n, self.n_occupants), preset=config.comfort_preset)
+        self._meter_chain = OccupantMeterChain(self.points, self.msdv_meter, self._channels(self._msdv_index),
+                                               self.comfort_meter, self._channels(self._comfort_index))
 
         self._bridge = None
         if self.route.bridge_spans and config.deck_motion and storm.deck_motion is not None:
@@ -273,6 +281,7 @@ class DriveSimulation:
         self._roughness_levels = np.array([math.log(surfaces.reference_psd(name) / reference, 4)
                                            for name in self.route.surface_names])
         self._allocate()
+        self.sickness = SicknessMeters(self) if config.sickness.enabled else None
 
     # ------------------------------------------------------------------ set-up
     def _measuring_points(self, occupants) -> list[OccupantPoint]:
@@ -304,6 +313,13 @@ class DriveSimulation:
             rows.append((_SURFACES.index(surface), column))
         return np.array(rows, dtype=np.int64)
 
+    def _channels(self, axis_index: np.ndarray) -> np.ndarray:
+        """(M·n_axes, 2) rows of (point, component), occupant-major, for the meter chain (``envs/fused.py``)."""
+        first_points = len(_SURFACES) * np.arange(self.n_occupants)[:, None]  # seat, backrest, floor per occupant
+        points = first_points + axis_index[None, :, 0]
+        components = np.broadcast_to(axis_index[None, :, 1], points.shape)
+        return np.stack([points, components], axis=-1).reshape(-1, 2)
+
     def _allocate(self) -> None:
         n = self.n
         self.chassis_state = self.vehicle.initial_state(n, self.config.initial_speed_kmh * KMH)
@@ -314,7 +330,7 @@ class DriveSimulation:
         self.time = np.zeros(n)
         self.steps = np.zeros(n, dtype=np.int64)
         self.last_outputs: ChassisOutputs | None = None
-        self.last_occupant_table: np.ndarray | None = None
+        self._last_table: np.ndarray | None = None
         self.last_accel = np.zeros((n, 2))
         self.axle_force = np.zeros((n, self.vehicle.n_axles))
         self.wind_observation = (np.zeros(n), np.zeros(n))
@@ -353,6 +369,8 @@ class DriveSimulation:
             self.road.reset(mask, [child[0] for child in children])
             self.msdv_meter.reset(mask)
             self.comfort_meter.reset(mask)
+            if self.sickness is not None:
+                self.sickness.reset(mask)
             if self.wind is not None:
                 self.wind.reset(mask, [child[1] for child in children])
             if self.deck is not None:
@@ -402,12 +420,20 @@ class DriveSimulation:
             "energy": energy,
             "speed_excess": result["speed_excess"],
             "terminal": np.zeros(n),
+            "svc_msi": np.zeros(n),
+            "salter_misc": np.zeros(n),
         }
+        if self.sickness is not None:
+            sickness = self.sickness.update(self)
+            terms["svc_msi"] = aggregate_occupants(sickness.svc_msi, config.reward.occupant_rule)
+            terms["salter_misc"] = aggregate_occupants(sickness.salter_misc, config.reward.occupant_rule)
         reason = self._termination(result, terms)
         blowup = reason == TERMINATION_REASONS.index("physics_blowup")
         for value in terms.values():  # a diverged vehicle's terms mean nothing; its penalty is the terminal term
             value[blowup] = 0.0
         self.frame[blowup] = frame_before[blowup]
+        if self.sickness is not None and blowup.any():
+            self.sickness.reset(blowup)
         terms["terminal"] = _FAILURES[reason].astype(np.float64)
         reward, terms = compute_reward(terms, config.reward)
         terminated = reason > 0
@@ -519,20 +545,16 @@ class DriveSimulation:
         self.frame = np.stack([s0 + dt * s_rate.sum(axis=1), e_y[:, -1], e_psi[:, -1]], axis=1)
         self.last_accel = outputs.accel_cog[:, -1, :2].copy()
 
-        # ---- occupants and meters
-        motion = occupant_motion(outputs, self.points)
-        per_occupant = self._occupant_table(motion)  # (N, M, 3 surfaces, 6, k)
-        msdv_chunk = per_occupant[:, :, self._msdv_index[:, 0], self._msdv_index[:, 1], :]
-        comfort_chunk = per_occupant[:, :, self._comfort_index[:, 0], self._comfort_index[:, 1], :]
-        msdv_increment = self.msdv_meter.update(msdv_chunk)
-        comfort = self.comfort_meter.update(comfort_chunk)
-        self.last_occupant_table = per_occupant
+        # ---- occupants and meters: one compiled pass over every sample (envs/fused.py); the per-sample table
+        # is built from these outputs only when asked for (last_occupant_table)
+        msdv_increment, comfort_increment = self._meter_chain.update(outputs)
+        self._last_table = None
 
         limit = path.speed_limit
         excess = np.maximum(v_x - limit, 0.0)
         return {
             "msdv_increment": msdv_increment,
-            "comfort_increment": comfort.dose_increment,
+            "comfort_increment": comfort_increment,
             "lane": dt * np.sum(e_y**2, axis=1),
             "speed_excess": dt * np.sum(excess**2, axis=1),
             "outputs": outputs,
@@ -588,6 +610,18 @@ class DriveSimulation:
         drag_area = vehicle.resistance_parameters[0]
         loads[..., 0] = -loads[..., 0] + drag_area * speed[:, None] ** 2
         return loads
+
+    @property
+    def last_occupant_table(self) -> np.ndarray | None:
+        """The last step's occupant signals, (N, M, 3 surfaces, 6 components, k); None before the first step.
+
+        Built on first access after a step from :attr:`last_outputs` by the numpy path
+        (:func:`~kinetosis.envs.occupants.points.occupant_motion`), the reference the meters' compiled pass
+        agrees with; see :meth:`_occupant_table` for the layout.
+        """
+        if self._last_table is None and self.last_outputs is not None:
+            self._last_table = self._occupant_table(occupant_motion(self.last_outputs, self.points))
+        return self._last_table
 
     def _occupant_table(self, motion) -> np.ndarray:
         """Occupant signals as (N, M, 3 surfaces, 6 components, k): specific force x, y, z then rotations.

@@ -21,6 +21,10 @@ energy             MJ          net battery (or fuel) energy drawn this step; reg
 speed_excess       m²/s        ∫ max(v − v_limit, 0)² dt
 terminal           1           1 on the step that ends the episode by lane departure, wheel lift-off,
                                rollover or a physics blow-up (0 otherwise)
+svc_msi            %           increment of the 6-DOF SVC model's MSI (Inoue et al. 2023), aggregated over
+                               occupants; 0 unless the scenario's ``sickness.svc`` meter is on
+salter_misc        MISC        increment of Salter et al.'s (2019) predicted MISC (eq. 13), aggregated; 0
+                               unless ``sickness.salter`` is on
 =================  ==========  ===========================================================================
 
 Default weights (``RewardWeights()``, the bus's; the car's are ``CAR_REWARD_WEIGHTS`` in
@@ -46,6 +50,8 @@ terminal       0                   −100            0                −100
 The energy term is the net energy drawn from the vehicle's store: for the diesel coach the fuel's
 chemical energy (tank to wheel, about three times the mechanical work at the engine's efficiency),
 for an EV the battery's energy change (regeneration lowers it), so its weight is set per powertrain.
+The two sickness-model terms have weight 0 by default (their meters are off by default; a non-zero weight
+needs its meter on, which the scenario checks).
 The terminal weight exceeds the whole baseline episode's net reward (bus ≈ −41, car ≈ −11), so ending
 an episode by a failure never pays.
 """
@@ -59,7 +65,8 @@ import numpy as np
 from kinetosis.envs.config import FrozenModel
 from pydantic import Field
 
-REWARD_TERMS = ("progress", "time", "msdv", "comfort", "lane", "energy", "speed_excess", "terminal")
+REWARD_TERMS = ("progress", "time", "msdv", "comfort", "lane", "energy", "speed_excess", "terminal", "svc_msi",
+                "salter_misc")
 """The names of every reward term, in the order they appear in ``info["reward_terms"]``."""
 
 OccupantRule = Literal["worst", "mean", "sum"]
@@ -76,6 +83,8 @@ class RewardWeights(FrozenModel):
     energy: float = Field(-0.2, description="per MJ of net energy drawn")
     speed_excess: float = Field(-10.0, description="per m²/s of squared speed-limit excess")
     terminal: float = Field(-100.0, description="once, on a failure termination")
+    svc_msi: float = Field(0.0, description="per % of SVC MSI increment (needs sickness.svc)")
+    salter_misc: float = Field(0.0, description="per MISC point of Salter increment (needs sickness.salter)")
     occupant_rule: OccupantRule = Field("worst", description="how per-occupant dose terms are aggregated")
 
 

@@ -184,7 +184,7 @@ def test_reward_is_the_weighted_sum_of_its_named_terms(env_id):
         _, reward, terminated, truncated, info = env.step(action)
         terms = info["reward_terms"]
         assert tuple(terms) == REWARD_TERMS
-        assert reward == pytest.approx(sum(weights[name] * terms[name] for name in REWARD_TERMS), rel=1e-12,
+        assert reward == pytest.approx(sum(weights.get(name, 0.0) * terms[name] for name in REWARD_TERMS), rel=1e-12,
                                        abs=1e-15)
         if terminated or truncated:
             break

@@ -62,4 +62,6 @@ def test_occupant_aggregation(rule, reference):
 def test_default_cost_weights_are_negative_and_progress_positive():
     weights = RewardWeights()
     assert weights.progress > 0
-    assert all(getattr(weights, name) < 0 for name in REWARD_TERMS if name != "progress")
+    sickness_terms = ("svc_msi", "salter_misc")  # off by default: their meters are off
+    assert all(getattr(weights, name) < 0 for name in REWARD_TERMS if name not in ("progress", *sickness_terms))
+    assert all(getattr(weights, name) == 0.0 for name in sickness_terms)

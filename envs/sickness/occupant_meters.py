@@ -1,0 +1,319 @@
+"""Sickness meters of a drive simulation's occupants: 6-DOF SVC (MSI) and Salter's vision–motion model (MISC).
+
+:class:`SicknessMeters` is built from a scenario's ``sickness`` config (:class:`SicknessConfig`) and consumes
+every physics sample of each policy step after the chassis has run (``update(simulation)``), for N vehicles ×
+M occupants at once. Each meter is optional; each reads either the seat's motion or the head's
+(``motion_source``, issue 9: the head–neck model of :mod:`~kinetosis.envs.occupants.head_neck`):
+
+* ``seat_fixed``: the occupant's seat-surface point — dynamic specific force x, y, z of
+  ``DriveSimulation.last_occupant_table`` and the body's angular velocity in the occupant frame — the head
+  moving rigidly with the seat;
+* ``head_neck``: the head's specific force and angular velocity from one :class:`HeadNeckFilter` per occupant
+  (shared by both meters), driven by that seat motion.
+
+SVC (``sickness/svc.py``): inputs the angular velocity ω and the full specific force f = a − g (with +|g| on z)
+in the head (or seat) frame; the per-step increment is ΔMSI [%].
+
+Salter (``sickness/salter.py``, eqs. 10–13): the motion part Wf-weights the dynamic specific force (static 1 g
+removed); the vision part takes each occupant's eye-camera shares and anticipation An
+(:class:`~kinetosis.envs.occupants.camera.EyeCamera`) at the body's world pose — route point moved by e_y,
+heading plus e_ψ, roll and pitch of the step's last sample, the static CoG height (heave of a few mm is below
+the camera's 2-cm height step) — for the occupant's gaze at the step's mid time, refreshed every
+``vision_every`` policy steps of each vehicle (held in between). With ``head_neck`` the head–neck model's
+camera pitch offset (0 with the default ``head_gaze="task_target"``: the eye stays on the task; the head's
+pitch with ``"head_fixed"``) is added to the gaze pitch; the eye's millimetre translation is below the camera's
+quantisation and is not applied. The per-step increment is ΔMISC (MISC grows at each completed 2-s interval).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from kinetosis.envs.config import FrozenModel, tagged
+from kinetosis.envs.occupants.cabin import load_cabin
+from kinetosis.envs.occupants.camera import (
+    CameraConfig,
+    EyeCamera,
+    VehiclePose,
+    VisionQuantisation,
+    route_preview_point,
+)
+from kinetosis.envs.occupants.head_neck import GazeMode, HeadMotionSource, HeadNeckFilter, load_head_neck
+from kinetosis.envs.occupants.points import GRAVITY, OccupantMotion
+from kinetosis.envs.occupants.tasks import FixedGaze, GazeSchedule
+from kinetosis.envs.sickness.salter import SalterMeter, load_salter_weights
+from kinetosis.envs.sickness.svc import SVCMeter, load_svc_parameters
+from pydantic import PositiveFloat, PositiveInt
+
+if TYPE_CHECKING:
+    from kinetosis.envs.drive import DriveSimulation
+
+VEHICLE_CABINS = {"bus_intercity": "bus", "car_saloon": "saloon", "car_suv": "suv", "car_pod": "pod"}
+"""Cabin preset (``configs/cabins``) of each shipped vehicle that has one; others need ``salter.cabin``."""
+
+
+class SVCMeterConfig(FrozenModel):
+    """The 6-DOF SVC meter of every occupant.
+
+    Attributes
+    ----------
+    parameters : str
+        Parameter preset (``svc_in1``, ``svc_wada2018``) or YAML path.
+    motion_source : "seat_fixed" or "head_neck"
+        Whose motion the meter reads (default the head's: issue 9, the SVC model takes the head's motion).
+    """
+
+    parameters: str = "svc_in1"
+    motion_source: HeadMotionSource = "head_neck"
+
+
+class SalterMeterConfig(FrozenModel):
+    """Salter et al.'s vision–motion meter of every occupant.
+
+    Attributes
+    ----------
+    weights : str
+        Weights preset (``salter_original``, ``salter_refit``) or YAML path.
+    cabin : str or None
+        Cabin preset or YAML path of the eye cameras; None: the vehicle's own (:data:`VEHICLE_CABINS`).
+    cabin_seats : tuple of str or None
+        Cabin seat of each occupant, in the scenario's occupant order; None: the cabin seat with the index of
+        the occupant's vehicle ``seat``.
+    gaze : GazeSchedule
+        Task (gaze schedule, occupant frame) of every occupant; default looking ahead.
+    anticipation_term : bool
+        True: An from the camera (is the path point ``preview_distance`` ahead in view); False: An ≡ 1.
+    preview_distance : float
+        Distance of the anticipation marker ahead on the path [m].
+    vision_every : int
+        Recompute the shares and An every this many policy steps (held in between).
+    gaze_step_deg : float
+        Gaze quantisation of the eye camera's cache [deg].
+    motion_source : "seat_fixed" or "head_neck"
+        Motion of the Wf part and of the camera (default the seat's: the weights were fitted to seat-rail
+        accelerations).
+    """
+
+    weights: str = "salter_original"
+    cabin: str | None = None
+    cabin_seats: tuple[str, ...] | None = None
+    gaze: GazeSchedule = FixedGaze()
+    anticipation_term: bool = True
+    preview_distance: tagged(PositiveFloat) = 40.0
+    vision_every: PositiveInt = 1
+    gaze_step_deg: PositiveFloat = 2.0
+    motion_source: HeadMotionSource = "seat_fixed"
+
+
+class SicknessConfig(FrozenModel):
+    """The ``sickness`` field of a scenario: which meters run (both off by default) and the head–neck gaze.
+
+    Attributes
+    ----------
+    svc : SVCMeterConfig or None
+        The SVC meter (reward term ``svc_msi``); None: off.
+    salter : SalterMeterConfig or None
+        The Salter meter (reward term ``salter_misc``); None: off.
+    head_gaze : "task_target" or "head_fixed"
+        Camera pitch under the head–neck model: held on the task target, or pitching with the head.
+    """
+
+    svc: SVCMeterConfig | None = None
+    salter: SalterMeterConfig | None = None
+    head_gaze: GazeMode = "task_target"
+
+    @property
+    def enabled(self) -> bool:
+        """Whether any meter runs."""
+        return self.svc is not None or self.salter is not None
+
+    @property
+    def uses_head_neck(self) -> bool:
+        """Whether any meter reads the head–neck model."""
+        return any(meter is not None and meter.motion_source == "head_neck" for meter in (self.svc, self.salter))
+
+
+def default_sickness(vehicle: str, occupant_seats: tuple[int | None, ...]) -> SicknessConfig:
+    """Both meters with their defaults where they can run: SVC always; Salter if the vehicle has a cabin preset
+    (:data:`VEHICLE_CABINS`) and every occupant sits on a numbered seat of it."""
+    cabin = VEHICLE_CABINS.get(vehicle)
+    salter = None
+    if cabin is not None and all(seat is not None for seat in occupant_seats):
+        if max(occupant_seats) < len(load_cabin(cabin).seats):
+            salter = SalterMeterConfig()
+    return SicknessConfig(svc=SVCMeterConfig(), salter=salter)
+
+
+@dataclass(frozen=True)
+class SicknessIncrement:
+    """One policy step's increments per occupant, shape (N, M) each (zeros for a meter that is off).
+
+    Attributes
+    ----------
+    svc_msi : ndarray
+        ΔMSI of the SVC model [%].
+    salter_misc : ndarray
+        ΔMISC of Salter's model [MISC points].
+    """
+
+    svc_msi: np.ndarray
+    salter_misc: np.ndarray
+
+
+def body_pose(simulation: DriveSimulation, vehicles: np.ndarray, cog_height: float) -> VehiclePose:
+    """World pose of the chosen vehicles' bodies from the route start (the eye camera's world centre).
+
+    Position: the route point at s moved by e_y along the route normal; heading: the route's plus e_ψ; roll and
+    pitch: the last physics sample's; height: ``cog_height`` [m].
+    """
+    s, e_y, e_psi = simulation.frame[vehicles].T
+    here, start = simulation.route.query(s), simulation.route.query(np.zeros(1))
+    outputs = simulation.last_outputs
+    return VehiclePose(x=here.x - start.x[0] - e_y * np.sin(here.heading),
+                       y=here.y - start.y[0] + e_y * np.cos(here.heading), heading=here.heading + e_psi,
+                       roll=outputs.roll[vehicles, -1], pitch=outputs.pitch[vehicles, -1],
+                       cog_height=np.full(s.shape, cog_height))
+
+
+def seat_motion(simulation: DriveSimulation, body_to_occupant: np.ndarray) -> OccupantMotion:
+    """Every occupant's seat-point motion of the last policy step, shapes (N, k, M, 3), occupant frame.
+
+    Specific force with gravity (+|g| on z) from ``last_occupant_table``'s seat surface; angular velocity and
+    acceleration: the body's, rotated by each occupant's ``body_to_occupant`` (M, 3, 3).
+    """
+    table = simulation.last_occupant_table  # (N, M, 3 surfaces, 6 components, k)
+    force = np.moveaxis(table[:, :, 0, 0:3, :], -1, 1)  # (N, k, M, 3), static 1 g removed
+    force = force + np.array([0.0, 0.0, GRAVITY])
+    alpha = np.moveaxis(table[:, :, 0, 3:6, :], -1, 1)
+    # ω_occupant = R ω_body for each occupant: (N, k, 3) × (M, 3, 3) → (N, k, M, 3)
+    omega = np.einsum("nki,mji->nkmj", simulation.last_outputs.angular_velocity, body_to_occupant)
+    return OccupantMotion(specific_force=force, angular_velocity=omega, angular_acceleration=alpha, gravity=GRAVITY)
+
+
+class SicknessMeters:
+    """The scenario's sickness meters for N vehicles × M occupants (see the module docstring).
+
+    Parameters
+    ----------
+    simulation : DriveSimulation
+        The simulation whose ``config.sickness`` selects the meters; its occupants, vehicle, route and rates
+        fix the meters' shapes and the eye cameras.
+    """
+
+    def __init__(self, simulation: DriveSimulation) -> None:
+        config = simulation.config.sickness
+        self.config = config
+        self.shape = (simulation.n, simulation.n_occupants)
+        self.policy_dt = simulation.config.policy_dt
+        seat_points = np.arange(simulation.n_occupants) * 3  # seat, backrest, floor per occupant
+        self.body_to_occupant = simulation.points.body_to_occupant[seat_points]
+        self.head_neck = (HeadNeckFilter(load_head_neck().parameters, simulation.fs, self.shape, gaze=config.head_gaze)
+                          if config.uses_head_neck else None)
+        self.svc = (SVCMeter(load_svc_parameters(config.svc.parameters), self.shape, simulation.dt)
+                    if config.svc is not None else None)
+        self.salter: SalterMeter | None = None
+        if config.salter is not None:
+            self._set_up_vision(simulation, config.salter)
+        self.last_head_motion: OccupantMotion | None = None
+
+    def _set_up_vision(self, simulation: DriveSimulation, salter: SalterMeterConfig) -> None:
+        vehicle = simulation.config.vehicle
+        cabin_name = salter.cabin if salter.cabin is not None else VEHICLE_CABINS.get(vehicle)
+        if cabin_name is None:
+            raise ValueError(f"sickness.salter.cabin: vehicle {vehicle!r} has no cabin preset; give one of "
+                             f"{', '.join(sorted(set(VEHICLE_CABINS.values())))} or a cabin YAML path")
+        cabin = load_cabin(cabin_name)
+        occupants = simulation.config.occupants
+        if salter.cabin_seats is not None:
+            if len(salter.cabin_seats) != len(occupants):
+                raise ValueError(f"sickness.salter.cabin_seats: {len(salter.cabin_seats)} seats for "
+                                 f"{len(occupants)} occupants; give one cabin seat name per occupant")
+            seat_index = [cabin.seat_index(name) for name in salter.cabin_seats]
+        else:
+            seat_index = []
+            for occupant in occupants:
+                if occupant.seat is None or occupant.seat >= len(cabin.seats):
+                    raise ValueError(f"sickness.salter.cabin_seats: occupant {occupant.name!r} (seat {occupant.seat}) "
+                                     f"has no seat among cabin {cabin.name!r}'s 0..{len(cabin.seats) - 1}; name its "
+                                     f"cabin seat")
+                seat_index.append(occupant.seat)
+        for occupant, index in zip(occupants, seat_index, strict=True):
+            if cabin.seats[index].facing != occupant.facing:
+                raise ValueError(f"sickness.salter.cabin_seats: occupant {occupant.name!r} faces {occupant.facing} but "
+                                 f"cabin seat {cabin.seats[index].name!r} faces {cabin.seats[index].facing}")
+        self.seat_index = np.array(seat_index, dtype=np.intp)
+        self.camera = EyeCamera(cabin, CameraConfig(),
+                                quantisation=VisionQuantisation(gaze=float(np.radians(salter.gaze_step_deg))))
+        self.salter = SalterMeter(load_salter_weights(salter.weights), self.shape, simulation.fs)
+        self.cog_height = float(simulation.vehicle.aero_geometry[3])  # h_CoG of the reference geometry [m]
+        self.shares = np.zeros((*self.shape, 4))
+        self.anticipation = np.ones(self.shape)
+
+    @property
+    def svc_msi(self) -> np.ndarray:
+        """MSI so far per occupant [%], shape (N, M); zeros if the SVC meter is off."""
+        return self.svc.msi if self.svc is not None else np.zeros(self.shape)
+
+    @property
+    def salter_misc(self) -> np.ndarray:
+        """MISC so far per occupant, shape (N, M); zeros if the Salter meter is off."""
+        return self.salter.misc if self.salter is not None else np.zeros(self.shape)
+
+    @property
+    def time_to_misc_threshold(self) -> np.ndarray:
+        """Time since the reset when MISC first reached the weights' threshold (6) [s], NaN if not yet, (N, M)."""
+        return self.salter.time_to_threshold if self.salter is not None else np.full(self.shape, np.nan)
+
+    def reset(self, mask: np.ndarray) -> None:
+        """Start afresh the meters of the vehicles where ``mask`` (bool, shape (N,)) is True."""
+        mask = np.asarray(mask, dtype=bool)
+        if mask.shape != self.shape[:1]:
+            raise ValueError(f"mask must be a bool array of shape {self.shape[:1]}, got {mask.shape}")
+        if self.head_neck is not None:
+            self.head_neck.reset(mask)
+        if self.svc is not None:
+            self.svc.reset(np.broadcast_to(mask[:, None], self.shape).copy())
+        if self.salter is not None:
+            self.salter.reset(mask)
+
+    def update(self, simulation: DriveSimulation) -> SicknessIncrement:
+        """Consume the last policy step's physics samples; return the per-occupant increments of MSI and MISC.
+
+        Call after the chassis step and after ``simulation.steps`` and ``simulation.time`` have advanced (the
+        vision refresh counts policy steps since each vehicle's reset; the gaze is taken at the step's mid time).
+        """
+        seat = seat_motion(simulation, self.body_to_occupant)
+        head = self.head_neck.step(seat) if self.head_neck is not None else None
+        self.last_head_motion = head.motion if head is not None else None
+        increments = SicknessIncrement(svc_msi=np.zeros(self.shape), salter_misc=np.zeros(self.shape))
+        if self.svc is not None:
+            motion = head.motion if self.config.svc.motion_source == "head_neck" else seat
+            before = self.svc.msi
+            self.svc.update(np.moveaxis(motion.angular_velocity, 1, 2), np.moveaxis(motion.specific_force, 1, 2))
+            increments.svc_msi[...] = self.svc.msi - before
+        if self.salter is not None:
+            on_head = self.config.salter.motion_source == "head_neck"
+            motion = head.motion if on_head else seat
+            pitch_offset = head.camera_offset[:, -1, :, 2] if on_head else np.zeros(self.shape)  # (N, M) [rad]
+            self._refresh_vision(simulation, pitch_offset)
+            before = self.salter.misc
+            self.salter.update(np.moveaxis(motion.dynamic_specific_force, 1, 2), self.shares, self.anticipation)
+            increments.salter_misc[...] = self.salter.misc - before
+        return increments
+
+    def _refresh_vision(self, simulation: DriveSimulation, pitch_offset: np.ndarray) -> None:
+        """Shares and An of the vehicles whose step count since reset is 1, 1 + k, 1 + 2k, ... (k = vision_every)."""
+        salter = self.config.salter
+        due = np.flatnonzero((simulation.steps - 1) % salter.vision_every == 0)
+        if due.size == 0:
+            return
+        yaw, pitch = salter.gaze.gaze(simulation.time[due] - 0.5 * self.policy_dt)  # (n_due,) each
+        yaw = np.broadcast_to(yaw[:, None], (due.size, self.shape[1]))
+        pitch = pitch[:, None] + pitch_offset[due]
+        pose = body_pose(simulation, due, self.cog_height)
+        self.shares[due] = self.camera.shares(self.seat_index, yaw, pitch, pose)
+        if salter.anticipation_term:
+            preview = route_preview_point(simulation.route, simulation.frame[due, 0], salter.preview_distance)
+            self.anticipation[due] = self.camera.anticipation(self.seat_index, yaw, pitch, pose, preview)

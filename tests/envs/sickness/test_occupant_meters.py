@@ -1,0 +1,220 @@
+"""SicknessMeters in the drive simulation: SVC MSI and Salter MISC per occupant as reward terms and info.
+
+Independent references: an offline head–neck filter and SVC meter run over the whole logged record at once
+(not in policy-step chunks), the seat signals the simulation logs for the ISO 2631-1 meters, the reward's
+definition Σ w·term, and the same vehicle run alone vs in a batch.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from kinetosis.envs.car_route import car_scenario
+from kinetosis.envs.config import ConfigError
+from kinetosis.envs.drive import DriveSimulation
+from kinetosis.envs.drive_env import batch_info
+from kinetosis.envs.occupants.head_neck import HeadNeckFilter, load_head_neck
+from kinetosis.envs.occupants.points import GRAVITY, OccupantMotion
+from kinetosis.envs.reward import REWARD_TERMS, RewardWeights
+from kinetosis.envs.sickness.svc import SVCMeter, load_svc_parameters
+
+REARWARD_REAR_LEFT = [{"name": "rear_left_reversed", "seat": 2, "facing": "rearward"}]
+
+
+def _started(config, n: int = 1, seed: int = 0) -> DriveSimulation:
+    simulation = DriveSimulation(config, n)
+    simulation.reset(np.ones(n, dtype=bool), np.random.SeedSequence(seed).spawn(n))
+    return simulation
+
+
+def _drive(simulation: DriveSimulation, n_steps: int, log: list | None = None) -> list[dict[str, np.ndarray]]:
+    """Baseline-driver steps; returns each step's reward terms and appends (occupant table, ω body) to ``log``."""
+    terms = []
+    for _ in range(n_steps):
+        result = simulation.step(simulation.baseline_action())
+        terms.append(result.reward_terms)
+        if log is not None:
+            log.append((simulation.last_occupant_table.copy(), simulation.last_outputs.angular_velocity.copy()))
+    return terms
+
+
+def _seat_record(log) -> OccupantMotion:
+    """The whole logged record as seat motion (N, T, M, 3) with gravity on z, the body ω rotated by 'rearward'."""
+    table = np.concatenate([entry[0] for entry in log], axis=-1)  # (N, M, 3, 6, T)
+    omega_body = np.concatenate([entry[1] for entry in log], axis=1)  # (N, T, 3)
+    force = np.moveaxis(table[:, :, 0, 0:3], -1, 1) + np.array([0.0, 0.0, GRAVITY])
+    alpha = np.moveaxis(table[:, :, 0, 3:6], -1, 1)
+    rearward = np.array([-1.0, -1.0, 1.0])  # occupant yaw π: x and y flip (points.py)
+    omega = (omega_body * rearward)[:, :, None, :]
+    return OccupantMotion(specific_force=force, angular_velocity=omega, angular_acceleration=alpha, gravity=GRAVITY)
+
+
+def test_meters_are_off_by_default_and_their_terms_are_zero():
+    simulation = _started(car_scenario(road_class="C"))
+    assert simulation.sickness is None
+    terms = _drive(simulation, 3)
+    assert all(step["svc_msi"][0] == 0.0 and step["salter_misc"][0] == 0.0 for step in terms)
+    info = batch_info(simulation, None, terms[-1], False)
+    assert "svc_msi" not in info and "salter_misc" not in info
+
+
+@pytest.mark.parametrize("meter", ["svc", "salter"])
+def test_each_meter_gives_finite_increments_that_sum_to_its_info_value(meter):
+    config = car_scenario(road_class="C", sickness={meter: {}}, reward={"occupant_rule": "sum"})
+    simulation = _started(config, 2)
+    terms = _drive(simulation, 25)  # 2.5 s: one 2-s Salter interval closes
+    term = {"svc": "svc_msi", "salter": "salter_misc"}[meter]
+    series = np.array([step[term] for step in terms])  # (T, N)
+    assert np.all(np.isfinite(series))
+    info = batch_info(simulation, None, terms[-1], False)
+    other = {"svc_msi": "salter_misc", "salter_misc": "svc_msi"}[term]
+    assert term in info and other not in info
+    assert info[term].shape == (2, 4)
+    assert np.all(info[term] > 0.0)
+    np.testing.assert_allclose(series.sum(axis=0), info[term].sum(axis=1), rtol=1e-9, atol=1e-15)
+    if meter == "salter":
+        assert np.count_nonzero(series[:, 0]) == 1  # MISC grows once per completed 2-s interval (eq. 13)
+        assert np.all(np.isnan(info["salter_time_to_misc6"]))  # 2.5 s of a C road is far from MISC 6
+
+
+def test_summed_svc_term_equals_an_offline_meter_on_the_logged_head_motion():
+    config = car_scenario(road_class="D", occupants=REARWARD_REAR_LEFT,
+                          sickness={"svc": {"motion_source": "head_neck"}})
+    simulation = _started(config, 1, seed=3)
+    log: list = []
+    terms = _drive(simulation, 40, log)
+    seat = _seat_record(log)
+    # offline: the head-neck model over the whole record in one call, then SVC over all T samples at once
+    head = HeadNeckFilter(load_head_neck().parameters, simulation.fs, (1, 1)).step(seat).motion
+    offline = SVCMeter(load_svc_parameters("svc_in1"), (1, 1), simulation.dt)
+    offline.update(np.moveaxis(head.angular_velocity, 1, 2), np.moveaxis(head.specific_force, 1, 2))
+    summed = sum(step["svc_msi"][0] for step in terms)
+    assert summed > 0.0
+    assert summed == pytest.approx(offline.msi[0, 0], rel=1e-9)
+
+
+def _recorded_svc_inputs(simulation: DriveSimulation, n_steps: int) -> tuple[np.ndarray, np.ndarray, list]:
+    """Drive and capture what the SVC meter was fed: ω and f, each (N, M, T, 3)."""
+    captured = []
+    update = simulation.sickness.svc.update
+
+    def recording(omega, f):
+        captured.append((np.array(omega), np.array(f)))
+        return update(omega, f)
+
+    simulation.sickness.svc.update = recording
+    log: list = []
+    _drive(simulation, n_steps, log)
+    omega = np.concatenate([c[0] for c in captured], axis=2)
+    f = np.concatenate([c[1] for c in captured], axis=2)
+    return omega, f, log
+
+
+def test_switching_the_svc_meter_from_seat_fixed_to_head_neck_changes_its_input_to_the_heads():
+    inputs = {}
+    for source in ("seat_fixed", "head_neck"):
+        config = car_scenario(road_class="D", occupants=REARWARD_REAR_LEFT, sickness={"svc": {"motion_source": source}})
+        simulation = _started(config, 1, seed=5)
+        inputs[source] = (*_recorded_svc_inputs(simulation, 30), simulation.sickness.svc_msi[0, 0])
+    seat = _seat_record(inputs["seat_fixed"][2])
+    # seat_fixed: exactly the logged seat-pan signal plus 1 g, and the body rate in the occupant frame
+    np.testing.assert_array_equal(inputs["seat_fixed"][1], np.moveaxis(seat.specific_force, 1, 2))
+    np.testing.assert_array_equal(inputs["seat_fixed"][0], np.moveaxis(seat.angular_velocity, 1, 2))
+    # head_neck: same drive (same seat signals) but the meter reads the head of an offline head-neck model
+    np.testing.assert_array_equal(_seat_record(inputs["head_neck"][2]).specific_force, seat.specific_force)
+    head = HeadNeckFilter(load_head_neck().parameters, 200.0, (1, 1)).step(seat).motion
+    np.testing.assert_allclose(inputs["head_neck"][1], np.moveaxis(head.specific_force, 1, 2), rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(inputs["head_neck"][0], np.moveaxis(head.angular_velocity, 1, 2), rtol=1e-10,
+                               atol=1e-12)
+    # the difference is physical: the neck adds pitch rate and filters the vertical force
+    pitch_rate_difference = inputs["head_neck"][0][..., 1] - inputs["seat_fixed"][0][..., 1]
+    force_difference = inputs["head_neck"][1][..., 2] - inputs["seat_fixed"][1][..., 2]
+    assert np.sqrt(np.mean(pitch_rate_difference**2)) > 1e-3  # rad/s
+    assert np.sqrt(np.mean(force_difference**2)) > 1e-2  # m/s²
+    assert inputs["head_neck"][3] != pytest.approx(inputs["seat_fixed"][3], rel=1e-3)
+
+
+def test_switching_the_salter_meter_to_head_neck_changes_its_motion_input():
+    fed = {}
+    for source in ("seat_fixed", "head_neck"):
+        config = car_scenario(road_class="D", sickness={"salter": {"motion_source": source}})
+        simulation = _started(config, 1, seed=2)
+        captured = []
+        update = simulation.sickness.salter.update
+
+        def recording(accel, shares, anticipation, update=update, captured=captured):
+            captured.append(np.array(accel))
+            return update(accel, shares, anticipation)
+
+        simulation.sickness.salter.update = recording
+        log: list = []
+        _drive(simulation, 10, log)
+        fed[source] = (np.concatenate(captured, axis=2), log)
+    table = np.concatenate([entry[0] for entry in fed["seat_fixed"][1]], axis=-1)
+    np.testing.assert_array_equal(fed["seat_fixed"][0], np.moveaxis(table[:, :, 0, 0:3], -1, 2))
+    difference = fed["head_neck"][0] - fed["seat_fixed"][0]
+    assert np.sqrt(np.mean(difference[..., 2] ** 2)) > 1e-2  # vertical head vs seat force [m/s²]
+
+
+def test_vision_is_recomputed_every_k_policy_steps():
+    config = car_scenario(road_class="A", sickness={"salter": {"vision_every": 3}})
+    simulation = _started(config)
+    camera = simulation.sickness.camera
+    calls = []
+    shares = camera.shares
+
+    def counting(*args):
+        calls.append(int(simulation.steps[0]))
+        return shares(*args)
+
+    camera.shares = counting
+    _drive(simulation, 10)
+    assert calls == [1, 4, 7, 10]
+
+
+def test_reward_is_the_weighted_sum_including_the_sickness_terms():
+    weights = {"progress": 1.5, "time": -0.1, "msdv": -2.0, "comfort": -0.05, "lane": -1.0, "energy": -0.5,
+               "speed_excess": -0.3, "terminal": -50.0, "svc_msi": -4000.0, "salter_misc": -7.0,
+               "occupant_rule": "worst"}
+    config = car_scenario(road_class="D", reward=weights, sickness={"svc": {}, "salter": {}})
+    simulation = _started(config, 2)
+    for _ in range(22):
+        result = simulation.step(simulation.baseline_action())
+        expected = sum(weights[name] * result.reward_terms[name] for name in REWARD_TERMS)
+        np.testing.assert_allclose(result.reward, expected, rtol=1e-12, atol=1e-15)
+    assert np.all(result.reward_terms["salter_misc"] >= 0.0)
+    assert tuple(RewardWeights().model_dump())[-3:] == ("svc_msi", "salter_misc", "occupant_rule")
+    assert RewardWeights().svc_msi == 0.0 and RewardWeights().salter_misc == 0.0
+
+
+@pytest.mark.parametrize("term", ["svc_msi", "salter_misc"])
+def test_a_sickness_weight_without_its_meter_is_an_error(term):
+    with pytest.raises(ConfigError, match=f"reward.{term} is non-zero"):
+        car_scenario(reward={term: -1.0})
+
+
+def test_salter_without_a_cabin_seat_for_an_occupant_names_the_field():
+    positioned = [{"name": "free", "position": (0.0, 0.0, 0.0)}]
+    with pytest.raises(ValueError, match="sickness.salter.cabin_seats"):
+        DriveSimulation(car_scenario(occupants=positioned, sickness={"salter": {}}))
+    with pytest.raises(ValueError, match="sickness.salter.cabin"):
+        DriveSimulation(car_scenario(vehicle="car_commonroad_bmw_320i", sickness={"salter": {}}))
+    with pytest.raises(ConfigError, match="sickness.svc.motion_source"):
+        car_scenario(sickness={"svc": {"motion_source": "head"}})
+
+
+def test_a_vehicle_in_a_batch_meters_as_it_does_alone_and_a_masked_reset_zeroes_only_its_meters():
+    config = car_scenario(road_class="C", sickness={"svc": {}, "salter": {"vision_every": 2}})
+    alone = DriveSimulation(config, 1)
+    alone.reset(np.ones(1, dtype=bool), [np.random.SeedSequence(11)])
+    batch = DriveSimulation(config, 2)
+    batch.reset(np.ones(2, dtype=bool), [np.random.SeedSequence(10), np.random.SeedSequence(11)])
+    for _ in range(21):
+        alone.step(alone.baseline_action())
+        batch.step(batch.baseline_action())
+    np.testing.assert_array_equal(batch.sickness.svc_msi[1], alone.sickness.svc_msi[0])
+    np.testing.assert_array_equal(batch.sickness.salter_misc[1], alone.sickness.salter_misc[0])
+    kept = batch.sickness.svc_msi[1]
+    batch.reset(np.array([True, False]), [np.random.SeedSequence(12)])
+    assert np.all(batch.sickness.svc_msi[0] == 0.0) and np.all(batch.sickness.salter_misc[0] == 0.0)
+    np.testing.assert_array_equal(batch.sickness.svc_msi[1], kept)
