@@ -7,7 +7,10 @@ loaded and frozen) or ``baseline:NAME`` (``constant_speed``, ``speed_limit``, ``
 signals of every physics sample (``info["occupant_signals"]``) are analysed with the comfort library as a
 recorded drive (``kinetosis analyze``): per occupant the weighted r.m.s. of each axis, the total value
 and its Annex C comfort reactions, MTVV, VDV and crest factor, MSDV_z with the vomiting incidence, and the
-Wf MSDV of the horizontal seat axes; with travel time and energy (regenerated, net). Pass/fail against
+Wf MSDV of the horizontal seat axes, the sickness models' MSI (6-DOF SVC) and MISC (Salter) at the episode's
+end with the time to MISC 6 (the scenario's ``sickness`` meters; where it has none, the defaults of
+:func:`~kinetosis.envs.sickness.occupant_meters.default_sickness` run for the evaluation, which leaves the
+observation and the reward unchanged); with travel time and energy (regenerated, net). Pass/fail against
 limits (a comfort reaction, an MSDV_z, an incidence) is judged on the worst occupant of the worst episode.
 Outputs in ``--out``: a terminal table, ``results.json``, ``results.csv`` and ``report.md`` with PNG plots;
 everything is computed and rendered before any file is written, each file through a rename.
@@ -31,6 +34,7 @@ from kinetosis.envs.comfort.spectra import weight_rows
 from kinetosis.envs.config import ConfigError, FrozenModel
 from kinetosis.envs.drive import ScenarioConfig, load_scenario
 from kinetosis.envs.drive_env import DriveVectorEnv
+from kinetosis.envs.sickness.occupant_meters import default_sickness
 from kinetosis.training.analyze import DriveAnalysis, DriveRecord, analyze_drive
 from kinetosis.training.train import MODEL_FILE, NORMALIZATION_FILE, checkpoint_dirs, read_run_configs
 from pydantic import Field, NonNegativeFloat
@@ -67,6 +71,7 @@ class EpisodeRecord:
     energy: dict[str, float]  # [J]
     episode_return: float
     msdv_meter: np.ndarray  # (M,) the env's streaming MSDV at the end [m/s^1.5]
+    sickness: dict[str, np.ndarray] = field(default_factory=dict)  # info key -> (M,) at the end, meters that ran
 
 
 @dataclass
@@ -161,10 +166,30 @@ def record_episodes(controller: Controller, scenario: ScenarioConfig, n_episodes
                     seed=int(seed + k), signals=np.concatenate(chunks[k], axis=-1), position=np.array(positions[k]),
                     speed=np.array(speeds[k]), travel_time=len(positions[k]) * scenario.policy_dt, reason=reason,
                     energy={name: float(value[k]) for name, value in info["energy"].items()},
-                    episode_return=float(returns[k]), msdv_meter=np.array(info["msdv"][k]))
+                    episode_return=float(returns[k]), msdv_meter=np.array(info["msdv"][k]),
+                    sickness={key: np.array(info[key][k]) for key in SICKNESS_INFO if key in info})
                 chunks[k] = []
     env.close()
     return records
+
+
+SICKNESS_INFO = ("svc_msi", "salter_misc", "salter_time_to_misc6")
+"""Per-occupant sickness-meter entries of the env's info that an episode record keeps."""
+
+
+def with_sickness_meters(scenario: ScenarioConfig) -> ScenarioConfig:
+    """The scenario with its own sickness meters, or the defaults where it has none (they change no action)."""
+    if scenario.sickness.enabled:
+        return scenario
+    seats = tuple(occupant.seat for occupant in scenario.occupants)
+    return scenario.model_copy(update={"sickness": default_sickness(scenario.vehicle, seats)})
+
+
+def sickness_metrics(record: EpisodeRecord, occupant: int) -> dict[str, float | None]:
+    """MSI [%], MISC and the time to MISC 6 [s] of one occupant at the episode's end (None: not measured/reached)."""
+    values = {name: record.sickness[key][occupant] if key in record.sickness else math.nan for name, key in (
+        ("svc_msi_percent", "svc_msi"), ("salter_misc", "salter_misc"), ("time_to_misc6_s", "salter_time_to_misc6"))}
+    return {name: None if math.isnan(value) else float(value) for name, value in values.items()}
 
 
 def occupant_analysis(signals: np.ndarray, fs: float, preset: str, source: str) -> DriveAnalysis:
@@ -210,14 +235,14 @@ def evaluate_policy(label: str, controller: Controller, scenario: ScenarioConfig
     """Run and analyse one policy (see the module docstring)."""
     fs = 1.0 / scenario.physics_dt
     names = tuple(occupant.name for occupant in scenario.occupants)
-    records = record_episodes(controller, scenario, n_episodes, seed)
+    records = record_episodes(controller, with_sickness_meters(scenario), n_episodes, seed)
     episodes, analyses, seat_wf_z = [], {}, {}
     for k, record in enumerate(records):
         occupants = {}
         for m, name in enumerate(names):
             analysis = occupant_analysis(record.signals[m], fs, preset, f"{label} episode {k} {name}")
             wf_xyz = seat_wf(record.signals[m], fs)
-            occupants[name] = occupant_metrics(analysis, wf_xyz, fs)
+            occupants[name] = {**occupant_metrics(analysis, wf_xyz, fs), **sickness_metrics(record, m)}
             if k == 0:
                 analyses[name], seat_wf_z[name] = analysis, wf_xyz[2]
         episodes.append({

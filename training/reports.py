@@ -28,13 +28,30 @@ KMH_PER_MS = 3.6
 CSV_COLUMNS = ("policy", "episode", "seed", "occupant", "reason", "travel_time_s", "energy_regenerated_MJ",
                "energy_net_MJ", "total_value", "comfort_reactions", "msdv_z", "vomiting_incidence_percent",
                "msdv_x", "msdv_y", "msdv_horizontal", "msdv_combined", "rms_seat_z", "mtvv_seat_z", "vdv_seat_z",
-               "crest_factor_seat_z")
+               "crest_factor_seat_z", "svc_msi_percent", "salter_misc", "time_to_misc6_s")
+SICKNESS_KEYS = ("svc_msi_percent", "salter_misc")
+"""Per-occupant sickness-model results (MSI [%], MISC); None where the meter did not run."""
 
 
-def _mean_over_episodes(result: PolicyEvaluation, key: str) -> dict[str, float]:
-    """Occupant -> mean over episodes of one scalar metric."""
+def _mean_over_episodes(result: PolicyEvaluation, key: str) -> dict[str, float | None]:
+    """Occupant -> mean over episodes of one scalar metric (None where no episode measured it)."""
     names = result.episodes[0]["occupants"]
-    return {name: float(np.mean([e["occupants"][name][key] for e in result.episodes])) for name in names}
+    means = {}
+    for name in names:
+        values = [e["occupants"][name][key] for e in result.episodes if e["occupants"][name].get(key) is not None]
+        means[name] = float(np.mean(values)) if values else None
+    return means
+
+
+def _first_misc6(result: PolicyEvaluation) -> dict[str, float | None]:
+    """Occupant -> earliest time to MISC 6 over the episodes [s] (None: never reached)."""
+    names = result.episodes[0]["occupants"]
+    times = {name: [e["occupants"][name].get("time_to_misc6_s") for e in result.episodes] for name in names}
+    return {name: min((t for t in values if t is not None), default=None) for name, values in times.items()}
+
+
+def _cell(value: float | None, width: int, digits: int) -> str:
+    return f"{'-':>{width}}" if value is None else f"{value:>{width}.{digits}f}"
 
 
 def summary(result: PolicyEvaluation) -> dict:
@@ -47,7 +64,8 @@ def summary(result: PolicyEvaluation) -> dict:
         "energy_net_MJ": float(np.mean([e["energy_net_MJ"] for e in episodes])),
         "return": float(np.mean([e["return"] for e in episodes])),
         "reasons": sorted({e["reason"] for e in episodes}),
-        "occupants": {key: _mean_over_episodes(result, key) for key in keys},
+        "occupants": {**{key: _mean_over_episodes(result, key) for key in keys + SICKNESS_KEYS},
+                      "first_time_to_misc6_s": _first_misc6(result)},
         "checks": result.checks,
         "passed": result.passed,
     }
@@ -56,7 +74,7 @@ def summary(result: PolicyEvaluation) -> dict:
 def format_table(results: Sequence[PolicyEvaluation]) -> str:
     """The side-by-side terminal table (means over episodes; a_v per occupant with its worst reaction)."""
     lines = [f"{'policy':<28} {'occupant':<18} {'a_v':>7} {'band':<24} {'MSDV_z':>7} {'inc %':>6} {'MSDV_xy':>7} "
-             f"{'time s':>7} {'regen MJ':>8} {'net MJ':>7}  result"]
+             f"{'MSI %':>7} {'MISC':>6} {'t MISC6':>7} {'time s':>7} {'regen MJ':>8} {'net MJ':>7}  result"]
     for result in results:
         s = summary(result)
         for i, name in enumerate(s["occupants"]["total_value"]):
@@ -67,7 +85,10 @@ def format_table(results: Sequence[PolicyEvaluation]) -> str:
             lines.append(f"{result.label[-28:]:<28} {name:<18} {a_v:>7.3f} {band:<24} "
                          f"{s['occupants']['msdv_z'][name]:>7.3f} "
                          f"{s['occupants']['vomiting_incidence_percent'][name]:>6.2f} "
-                         f"{s['occupants']['msdv_horizontal'][name]:>7.3f} {head}")
+                         f"{s['occupants']['msdv_horizontal'][name]:>7.3f} "
+                         f"{_cell(s['occupants']['svc_msi_percent'][name], 7, 3)} "
+                         f"{_cell(s['occupants']['salter_misc'][name], 6, 2)} "
+                         f"{_cell(s['occupants']['first_time_to_misc6_s'][name], 7, 0)} {head}")
         failed = [name for name, ok in result.checks.items() if not ok]
         if failed:
             lines.append(f"{'':<28} failed: {', '.join(failed)}")
@@ -105,7 +126,9 @@ def results_csv(results: Sequence[PolicyEvaluation]) -> str:
                                  f"{values['msdv_y']:.6g}", f"{values['msdv_horizontal']:.6g}",
                                  f"{values['msdv_combined']:.6g}", f"{values['rms']['seat_z']:.6g}",
                                  f"{values['mtvv']['seat_z']:.6g}", f"{values['vdv']['seat_z']:.6g}",
-                                 values["crest_factor"]["seat_z"]])
+                                 values["crest_factor"]["seat_z"],
+                                 *("" if values.get(key) is None else f"{values[key]:.6g}"
+                                   for key in (*SICKNESS_KEYS, "time_to_misc6_s"))])
     return buffer.getvalue()
 
 
@@ -211,23 +234,29 @@ def report_markdown(results: Sequence[PolicyEvaluation], scenario_name: str, n_e
     """report.md: the summary table, the checks and the figures."""
     lines = [f"# Evaluation on `{scenario_name}`", "",
              f"{n_episodes} episode(s) per policy, seeds {seed}..{seed + n_episodes - 1}, deterministic actions.", "",
-             "| policy | occupant | a_v (m/s²) | reaction | MSDV_z (m/s^1.5) | incidence (%) | MSDV_xy | time (s) "
-             "| regen (MJ) | net (MJ) | result |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| policy | occupant | a_v (m/s²) | reaction | MSDV_z (m/s^1.5) | incidence (%) | MSDV_xy | MSI (%) "
+             "| MISC | time to MISC 6 (s) | time (s) | regen (MJ) | net (MJ) | result |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for result in results:
         s = summary(result)
         for name, a_v in s["occupants"]["total_value"].items():
             band = metrics.COMFORT_BANDS[int(metrics.comfort_index(a_v))][0]
             lines.append(f"| {result.label} | {name} | {a_v:.3f} | {band} | {s['occupants']['msdv_z'][name]:.3f} | "
                          f"{s['occupants']['vomiting_incidence_percent'][name]:.2f} | "
-                         f"{s['occupants']['msdv_horizontal'][name]:.3f} | {s['travel_time_s']:.1f} | "
+                         f"{s['occupants']['msdv_horizontal'][name]:.3f} | "
+                         f"{_cell(s['occupants']['svc_msi_percent'][name], 0, 3).strip()} | "
+                         f"{_cell(s['occupants']['salter_misc'][name], 0, 2).strip()} | "
+                         f"{_cell(s['occupants']['first_time_to_misc6_s'][name], 0, 0).strip()} | "
+                         f"{s['travel_time_s']:.1f} | "
                          f"{s['energy_regenerated_MJ']:.3f} | {s['energy_net_MJ']:.2f} | "
                          f"{'PASS' if s['passed'] else 'FAIL'} |")
     lines += ["", "## Checks", ""]
     for result in results:
         checks = ", ".join(f"{name}: {'yes' if ok else 'no'}" for name, ok in result.checks.items()) or "none set"
         lines.append(f"* {result.label}: {checks}; episode ends: {', '.join(summary(result)['reasons'])}")
-    lines += ["", "Values are means over episodes; checks use the worst occupant of the worst episode.", ""]
+    lines += ["", "Values are means over episodes; checks use the worst occupant of the worst episode. MSI: 6-DOF SVC "
+              "model (Inoue et al. 2023); MISC: Salter et al. (2019), time to MISC 6 the earliest over the episodes "
+              "('-': not reached or not measured).", ""]
     for title, file_name in figures:
         lines += [f"## {title}", "", f"![{title}]({file_name})", ""]
     return "\n".join(lines)
