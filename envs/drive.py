@@ -37,6 +37,7 @@ import numpy as np
 from kinetosis.envs.comfort.meters import ComfortMeter, MSDVMeter
 from kinetosis.envs.comfort.metrics import resolve_preset
 from kinetosis.envs.config import FrozenModel, load_yaml, resolve_config
+from kinetosis.envs.fused import OccupantMeterChain
 from kinetosis.envs.occupants.points import OccupantPoint, OccupantPoints, occupant_motion
 from kinetosis.envs.reward import RewardWeights, aggregate_occupants, compute_reward
 from kinetosis.envs.sickness.occupant_meters import SicknessConfig, SicknessMeters
@@ -265,6 +266,8 @@ class DriveSimulation:
         self._msdv_index = self._axis_indices(tuple(f"seat_{axis}" for axis in config.msdv_axes))
         self.msdv_meter = MSDVMeter(self.fs, (self.n, self.n_occupants, len(config.msdv_axes)))
         self.comfort_meter = ComfortMeter(self.fs, (self.n, self.n_occupants), preset=config.comfort_preset)
+        self._meter_chain = OccupantMeterChain(self.points, self.msdv_meter, self._channels(self._msdv_index),
+                                               self.comfort_meter, self._channels(self._comfort_index))
 
         self._bridge = None
         if self.route.bridge_spans and config.deck_motion and storm.deck_motion is not None:
@@ -310,6 +313,13 @@ class DriveSimulation:
             rows.append((_SURFACES.index(surface), column))
         return np.array(rows, dtype=np.int64)
 
+    def _channels(self, axis_index: np.ndarray) -> np.ndarray:
+        """(M·n_axes, 2) rows of (point, component), occupant-major, for the meter chain (``envs/fused.py``)."""
+        first_points = len(_SURFACES) * np.arange(self.n_occupants)[:, None]  # seat, backrest, floor per occupant
+        points = first_points + axis_index[None, :, 0]
+        components = np.broadcast_to(axis_index[None, :, 1], points.shape)
+        return np.stack([points, components], axis=-1).reshape(-1, 2)
+
     def _allocate(self) -> None:
         n = self.n
         self.chassis_state = self.vehicle.initial_state(n, self.config.initial_speed_kmh * KMH)
@@ -320,7 +330,7 @@ class DriveSimulation:
         self.time = np.zeros(n)
         self.steps = np.zeros(n, dtype=np.int64)
         self.last_outputs: ChassisOutputs | None = None
-        self.last_occupant_table: np.ndarray | None = None
+        self._last_table: np.ndarray | None = None
         self.last_accel = np.zeros((n, 2))
         self.axle_force = np.zeros((n, self.vehicle.n_axles))
         self.wind_observation = (np.zeros(n), np.zeros(n))
@@ -535,20 +545,16 @@ class DriveSimulation:
         self.frame = np.stack([s0 + dt * s_rate.sum(axis=1), e_y[:, -1], e_psi[:, -1]], axis=1)
         self.last_accel = outputs.accel_cog[:, -1, :2].copy()
 
-        # ---- occupants and meters
-        motion = occupant_motion(outputs, self.points)
-        per_occupant = self._occupant_table(motion)  # (N, M, 3 surfaces, 6, k)
-        msdv_chunk = per_occupant[:, :, self._msdv_index[:, 0], self._msdv_index[:, 1], :]
-        comfort_chunk = per_occupant[:, :, self._comfort_index[:, 0], self._comfort_index[:, 1], :]
-        msdv_increment = self.msdv_meter.update(msdv_chunk)
-        comfort = self.comfort_meter.update(comfort_chunk)
-        self.last_occupant_table = per_occupant
+        # ---- occupants and meters: one compiled pass over every sample (envs/fused.py); the per-sample table
+        # is built from these outputs only when asked for (last_occupant_table)
+        msdv_increment, comfort_increment = self._meter_chain.update(outputs)
+        self._last_table = None
 
         limit = path.speed_limit
         excess = np.maximum(v_x - limit, 0.0)
         return {
             "msdv_increment": msdv_increment,
-            "comfort_increment": comfort.dose_increment,
+            "comfort_increment": comfort_increment,
             "lane": dt * np.sum(e_y**2, axis=1),
             "speed_excess": dt * np.sum(excess**2, axis=1),
             "outputs": outputs,
@@ -604,6 +610,18 @@ class DriveSimulation:
         drag_area = vehicle.resistance_parameters[0]
         loads[..., 0] = -loads[..., 0] + drag_area * speed[:, None] ** 2
         return loads
+
+    @property
+    def last_occupant_table(self) -> np.ndarray | None:
+        """The last step's occupant signals, (N, M, 3 surfaces, 6 components, k); None before the first step.
+
+        Built on first access after a step from :attr:`last_outputs` by the numpy path
+        (:func:`~kinetosis.envs.occupants.points.occupant_motion`), the reference the meters' compiled pass
+        agrees with; see :meth:`_occupant_table` for the layout.
+        """
+        if self._last_table is None and self.last_outputs is not None:
+            self._last_table = self._occupant_table(occupant_motion(self.last_outputs, self.points))
+        return self._last_table
 
     def _occupant_table(self, motion) -> np.ndarray:
         """Occupant signals as (N, M, 3 surfaces, 6 components, k): specific force x, y, z then rotations.

@@ -2,10 +2,12 @@
 
 Each meter is fed one chunk of raw (unweighted) samples per environment step, shape
 ``(*shape, n_samples)`` with ``shape = (N, ...)``, filters it with the weighting's second-order
-sections carrying their state between chunks (:class:`~kinetosis.envs.comfort.weighting.WeightingFilter`)
-and returns what this step added. Chunks may have any length, so the per-step increments of the dose
-Σ a_w² Δt add up exactly to the offline value on the whole signal. ``reset(mask)`` restarts the meters
-of the vehicles selected by a boolean mask over N (vector envs reset finished episodes only).
+sections carrying their state between chunks (as :class:`~kinetosis.envs.comfort.weighting.WeightingFilter`
+does; the MSDV and comfort meters keep that state in arrays updated in place, :class:`StreamingBuffers`, so a
+compiled step can advance them too) and returns what this step added. Chunks may have any length, so the
+per-step increments of the dose Σ a_w² Δt add up exactly to the offline value on the whole signal.
+``reset(mask)`` restarts the meters of the vehicles selected by a boolean mask over N (vector envs reset
+finished episodes only).
 
 Discrete forms (Δt = 1/fs; spec iso2631_and_sickness_models.md §3.1): MSDV² = Σ a_w[n]² Δt
 (ISO 2631-1 Annex D, eq. D.1); exponential running mean square y[n] = α y[n−1] + (1 − α) a_w[n]²,
@@ -20,10 +22,10 @@ from typing import NamedTuple
 
 import numpy as np
 from kinetosis.envs.comfort.metrics import AxisFactor, resolve_preset
-from kinetosis.envs.comfort.weighting import WeightingFilter
-from scipy.signal import lfilter
+from kinetosis.envs.comfort.weighting import WeightingFilter, design_weighting
+from scipy.signal import lfilter, sosfilt
 
-__all__ = ["MSDVMeter", "RunningRMSMeter", "RunningRMSStep", "ComfortMeter", "ComfortStep"]
+__all__ = ["MSDVMeter", "RunningRMSMeter", "RunningRMSStep", "ComfortMeter", "ComfortStep", "StreamingBuffers"]
 
 
 def _check_shape(shape) -> tuple[int, ...]:
@@ -69,6 +71,33 @@ def _filter_mask(mask: np.ndarray | None, shape: tuple[int, ...]) -> np.ndarray 
     return np.broadcast_to(mask.reshape((-1,) + (1,) * (len(shape) - 1)), shape)
 
 
+class StreamingBuffers(NamedTuple):
+    """A meter's carried state as the arrays it updates in place, for a compiled step that advances it.
+
+    ``envs/fused.py`` advances :class:`MSDVMeter` and :class:`ComfortMeter` through these arrays (the same
+    recursions as their ``update``), so that ``reset``, ``msdv_squared`` and ``total_mean_square`` keep working.
+
+    Attributes
+    ----------
+    sections : ndarray, shape (n_axes, n_sections_max, 6)
+        Second-order sections of each axis, rows [b0, b1, b2, 1, a1, a2]; rows beyond
+        ``n_sections[axis]`` are unused.
+    n_sections : ndarray of int, shape (n_axes,)
+        Sections in each axis's weighting.
+    filter_state : ndarray, shape (n_sections_max, n_channels, n_axes, 2)
+        Transposed direct-form II state (``sosfilt``'s ``zi``) with the meter's leading shape flattened to
+        ``n_channels`` (C order).
+    accumulator : ndarray, shape (n_channels, n_axes)
+        A view of the accumulated value: MSDV² Σ a_w² Δt [m²/s³] of an :class:`MSDVMeter`, the exponential
+        running mean square y [m²/s⁴] of a :class:`ComfortMeter`.
+    """
+
+    sections: np.ndarray
+    n_sections: np.ndarray
+    filter_state: np.ndarray
+    accumulator: np.ndarray
+
+
 def _exponential_mean_square(squared: np.ndarray, previous: np.ndarray, alpha: float) -> np.ndarray:
     """y[n] = α y[n−1] + (1 − α) x[n] over the last axis, starting from ``previous`` (spec §3.1)."""
     # lfilter's transposed direct form carries z = α y[n−1] for b = [1 − α], a = [1, −α]
@@ -93,15 +122,26 @@ class MSDVMeter:
         self.fs = _check_fs(fs)
         self.shape = _check_shape(shape)
         self.weighting = weighting
-        self._filter = WeightingFilter(weighting, self.fs, self.shape)
+        self._sections = design_weighting(weighting, self.fs)
+        # sosfilt's zi layout (n_sections, channels, 2), updated in place (StreamingBuffers)
+        self._filter_state = np.zeros((self._sections.shape[0], math.prod(self.shape), 2))
         self._msdv_squared = np.zeros(self.shape)
 
     def update(self, raw_chunk) -> np.ndarray:
         """Filter one chunk (m/s², shape ``(*shape, n_samples)``); return this chunk's Σ a_w² Δt in m²/s³."""
-        a_w = self._filter.process(_check_chunk(raw_chunk, self.shape, "raw_chunk"))
-        increment = np.sum(a_w * a_w, axis=-1) / self.fs  # ISO 2631-1 eq. D.1, rectangle sum
+        chunk = _check_chunk(raw_chunk, self.shape, "raw_chunk")
+        a_w, self._filter_state[...] = sosfilt(self._sections, chunk.reshape(-1, chunk.shape[-1]), axis=-1,
+                                               zi=self._filter_state)
+        increment = np.sum(a_w * a_w, axis=-1).reshape(self.shape) / self.fs  # ISO 2631-1 eq. D.1, rectangle sum
         self._msdv_squared += increment
         return increment
+
+    def buffers(self) -> StreamingBuffers:
+        """The carried state as in-place arrays (one axis: the weighting), see :class:`StreamingBuffers`."""
+        return StreamingBuffers(
+            sections=self._sections[None], n_sections=np.array([self._sections.shape[0]]),
+            filter_state=self._filter_state[:, :, None, :], accumulator=self._msdv_squared.reshape(-1, 1),
+        )
 
     @property
     def msdv_squared(self) -> np.ndarray:
@@ -116,10 +156,11 @@ class MSDVMeter:
     def reset(self, mask=None) -> None:
         """Zero the dose and the filter state, for all vehicles or those where ``mask`` (shape (N,)) is True."""
         mask = _check_mask(mask, self.shape[0])
-        self._filter.reset(_filter_mask(mask, self.shape))
         if mask is None:
+            self._filter_state[...] = 0.0
             self._msdv_squared[...] = 0.0
         else:
+            self._filter_state[:, _filter_mask(mask, self.shape).reshape(-1), :] = 0.0
             self._msdv_squared[mask] = 0.0
 
 
@@ -239,31 +280,48 @@ class ComfortMeter:
                 f"axes must be distinct axes of the preset, got {list(self.axes)}; accepted: {', '.join(factors)}"
             )
         self.factors = {axis: factors[axis] for axis in self.axes}
-        self._k_squared = np.array([factor.k**2 for factor in self.factors.values()])
-        self._alpha = math.exp(-1.0 / (self.fs * self.tau))
+        self.k_squared = np.array([factor.k**2 for factor in self.factors.values()])
+        """k_i² of every axis, in the order of :attr:`axes`."""
+        self.alpha = math.exp(-1.0 / (self.fs * self.tau))
+        """Decay α = e^{−Δt/τ} of the running mean square per sample."""
         weightings = [factor.weighting for factor in self.factors.values()]
-        # one filter per distinct weighting, over the axes that use it
-        self._groups = [
-            (np.array([i for i, w in enumerate(weightings) if w == name]),
-             WeightingFilter(name, self.fs, (*self.shape, weightings.count(name))))
-            for name in dict.fromkeys(weightings)
-        ]
+        # one sosfilt call per distinct weighting, over the axes that use it: (axis indices, sections)
+        self._groups = [(np.array([i for i, w in enumerate(weightings) if w == name]), design_weighting(name, self.fs))
+                        for name in dict.fromkeys(weightings)]
+        self._n_sections = np.array([design_weighting(w, self.fs).shape[0] for w in weightings])
+        self._sections = np.zeros((len(self.axes), self._n_sections.max(), 6))
+        for indices, sections in self._groups:
+            self._sections[indices, : sections.shape[0]] = sections
+        # sosfilt's zi layout with the axes split out: (n_sections_max, channels, axes, 2), updated in place
+        self._filter_state = np.zeros((self._n_sections.max(), math.prod(self.shape), len(self.axes), 2))
         self._axis_mean_square = np.zeros((*self.shape, len(self.axes)))
 
     def update(self, raw_chunk) -> ComfortStep:
         """Filter one chunk of shape ``(*shape, len(axes), n_samples)`` (m/s², rad/s² for rotations)."""
         chunk = _check_chunk(raw_chunk, (*self.shape, len(self.axes)), "raw_chunk")
-        a_w = np.empty_like(chunk)
-        for indices, weighting_filter in self._groups:  # at most one pass per weighting (Wk, Wd, Wc, We)
-            a_w[..., indices, :] = weighting_filter.process(chunk[..., indices, :])
-        squared = a_w * a_w
-        running = _exponential_mean_square(squared, self._axis_mean_square, self._alpha)
-        self._axis_mean_square = running[..., -1].copy()
+        n_samples = chunk.shape[-1]
+        flat = chunk.reshape(-1, len(self.axes), n_samples)
+        a_w = np.empty_like(flat)
+        for indices, sections in self._groups:  # at most one pass per weighting (Wk, Wd, Wc, We)
+            n_sections, n_channels = sections.shape[0], flat.shape[0] * indices.size
+            state = self._filter_state[:n_sections, :, indices].reshape(n_sections, n_channels, 2)
+            weighted, state = sosfilt(sections, flat[:, indices].reshape(n_channels, n_samples), axis=-1, zi=state)
+            self._filter_state[:n_sections, :, indices] = state.reshape(n_sections, -1, indices.size, 2)
+            a_w[:, indices] = weighted.reshape(-1, indices.size, n_samples)
+        squared = (a_w * a_w).reshape(chunk.shape)
+        running = _exponential_mean_square(squared, self._axis_mean_square, self.alpha)
+        self._axis_mean_square[...] = running[..., -1]
         # ISO 2631-1 eq. 9: a_v² = Σ k_i² a_w,i²
         return ComfortStep(
-            total_mean_square=self._axis_mean_square @ self._k_squared,
-            dose_increment=(squared.sum(axis=-1) @ self._k_squared) / self.fs,
+            total_mean_square=self._axis_mean_square @ self.k_squared,
+            dose_increment=(squared.sum(axis=-1) @ self.k_squared) / self.fs,
         )
+
+    def buffers(self) -> StreamingBuffers:
+        """The carried state as in-place arrays, axes in the order of :attr:`axes` (:class:`StreamingBuffers`)."""
+        return StreamingBuffers(sections=self._sections, n_sections=self._n_sections,
+                                filter_state=self._filter_state,
+                                accumulator=self._axis_mean_square.reshape(-1, len(self.axes)))
 
     @property
     def axis_mean_square(self) -> np.ndarray:
@@ -273,11 +331,13 @@ class ComfortMeter:
     @property
     def total_mean_square(self) -> np.ndarray:
         """Current running a_v² = Σ k_i² y_i in m²/s⁴, shape ``shape``."""
-        return self._axis_mean_square @ self._k_squared
+        return self._axis_mean_square @ self.k_squared
 
     def reset(self, mask=None) -> None:
         """Restart filters and running values, for all vehicles or those where ``mask`` (shape (N,)) is True."""
         mask = _check_mask(mask, self.shape[0])
-        for _, weighting_filter in self._groups:
-            weighting_filter.reset(_filter_mask(mask, weighting_filter.shape))
+        if mask is None:
+            self._filter_state[...] = 0.0
+        else:
+            self._filter_state[:, _filter_mask(mask, self.shape).reshape(-1)] = 0.0
         self._axis_mean_square[slice(None) if mask is None else mask] = 0.0
