@@ -38,7 +38,6 @@ from kinetosis.envs.occupants.camera import (
     EyeCamera,
     VehiclePose,
     VisionQuantisation,
-    route_preview_point,
 )
 from kinetosis.envs.occupants.head_neck import GazeMode, HeadMotionSource, HeadNeckFilter, load_head_neck
 from kinetosis.envs.occupants.points import GRAVITY, OccupantMotion
@@ -162,19 +161,32 @@ class SicknessIncrement:
     salter_misc: np.ndarray
 
 
-def body_pose(simulation: DriveSimulation, vehicles: np.ndarray, cog_height: float) -> VehiclePose:
-    """World pose of the chosen vehicles' bodies from the route start (the eye camera's world centre).
+def body_pose(simulation: DriveSimulation, vehicles: np.ndarray, cog_height: float,
+              preview_distance: float) -> tuple[VehiclePose, np.ndarray]:
+    """World pose of the chosen vehicles' bodies and the path point ``preview_distance`` ahead of each.
 
-    Position: the route point at s moved by e_y along the route normal; heading: the route's plus e_ψ; roll and
-    pitch: the last physics sample's; height: ``cog_height`` [m].
+    World frame: plan x, y from the route start (the eye camera's world centre), z up from the road. Position:
+    the route point at s moved by e_y along the route normal; heading: the route's plus e_ψ; roll and pitch: the
+    last physics sample's; height: ``cog_height`` [m]. The preview point (as
+    :func:`~kinetosis.envs.occupants.camera.route_preview_point`, on the road) comes from the same route query.
+
+    Returns
+    -------
+    VehiclePose
+        Poses, arrays of shape (n,) for the n chosen vehicles.
+    ndarray, shape (n, 3)
+        Preview points [m].
     """
     s, e_y, e_psi = simulation.frame[vehicles].T
-    here, start = simulation.route.query(s), simulation.route.query(np.zeros(1))
+    sample = simulation.route.query(np.concatenate([np.zeros(1), s, s + preview_distance]))
+    x, y = sample.x - sample.x[0], sample.y - sample.y[0]
+    here, ahead = slice(1, 1 + s.size), slice(1 + s.size, None)
+    heading = sample.heading[here]
     outputs = simulation.last_outputs
-    return VehiclePose(x=here.x - start.x[0] - e_y * np.sin(here.heading),
-                       y=here.y - start.y[0] + e_y * np.cos(here.heading), heading=here.heading + e_psi,
+    pose = VehiclePose(x=x[here] - e_y * np.sin(heading), y=y[here] + e_y * np.cos(heading), heading=heading + e_psi,
                        roll=outputs.roll[vehicles, -1], pitch=outputs.pitch[vehicles, -1],
                        cog_height=np.full(s.shape, cog_height))
+    return pose, np.stack([x[ahead], y[ahead], np.zeros(s.shape)], -1)
 
 
 def seat_motion(simulation: DriveSimulation, body_to_occupant: np.ndarray) -> OccupantMotion:
@@ -312,8 +324,7 @@ class SicknessMeters:
         yaw, pitch = salter.gaze.gaze(simulation.time[due] - 0.5 * self.policy_dt)  # (n_due,) each
         yaw = np.broadcast_to(yaw[:, None], (due.size, self.shape[1]))
         pitch = pitch[:, None] + pitch_offset[due]
-        pose = body_pose(simulation, due, self.cog_height)
+        pose, preview = body_pose(simulation, due, self.cog_height, salter.preview_distance)
         self.shares[due] = self.camera.shares(self.seat_index, yaw, pitch, pose)
         if salter.anticipation_term:
-            preview = route_preview_point(simulation.route, simulation.frame[due, 0], salter.preview_distance)
             self.anticipation[due] = self.camera.anticipation(self.seat_index, yaw, pitch, pose, preview)

@@ -13,9 +13,11 @@ from kinetosis.envs.car_route import car_scenario
 from kinetosis.envs.config import ConfigError
 from kinetosis.envs.drive import DriveSimulation
 from kinetosis.envs.drive_env import batch_info
+from kinetosis.envs.occupants.camera import route_preview_point
 from kinetosis.envs.occupants.head_neck import HeadNeckFilter, load_head_neck
 from kinetosis.envs.occupants.points import GRAVITY, OccupantMotion
 from kinetosis.envs.reward import REWARD_TERMS, RewardWeights
+from kinetosis.envs.sickness.occupant_meters import body_pose
 from kinetosis.envs.sickness.svc import SVCMeter, load_svc_parameters
 
 REARWARD_REAR_LEFT = [{"name": "rear_left_reversed", "seat": 2, "facing": "rearward"}]
@@ -218,3 +220,17 @@ def test_a_vehicle_in_a_batch_meters_as_it_does_alone_and_a_masked_reset_zeroes_
     batch.reset(np.array([True, False]), [np.random.SeedSequence(12)])
     assert np.all(batch.sickness.svc_msi[0] == 0.0) and np.all(batch.sickness.salter_misc[0] == 0.0)
     np.testing.assert_array_equal(batch.sickness.svc_msi[1], kept)
+
+
+def test_body_pose_and_preview_point_agree_with_the_camera_modules_route_point():
+    simulation = _started(car_scenario(road_class="A", sickness={"salter": {}}), 2)
+    _drive(simulation, 30)
+    vehicles = np.array([1, 0])
+    pose, preview = body_pose(simulation, vehicles, 0.5, 40.0)
+    s, e_y, e_psi = simulation.frame[vehicles].T
+    np.testing.assert_allclose(preview, route_preview_point(simulation.route, s, 40.0), rtol=0, atol=1e-9)
+    on_route = route_preview_point(simulation.route, s, 0.0)  # the route point under each vehicle
+    offset = np.hypot(pose.x - on_route[:, 0], pose.y - on_route[:, 1])
+    np.testing.assert_allclose(offset, np.abs(e_y), rtol=1e-9, atol=1e-12)  # moved by |e_y| along the normal
+    np.testing.assert_allclose(pose.heading - simulation.route.query(s).heading, e_psi, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(pose.roll, simulation.last_outputs.roll[vehicles, -1])
