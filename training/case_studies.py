@@ -41,16 +41,9 @@ import numpy as np
 from kinetosis.envs.config import FrozenModel, atomic_write_bytes, atomic_write_text, load_yaml, shipped_config, tagged
 from kinetosis.envs.drive import ACTION_NAMES, KMH, ActionMode, DriveSimulation, OccupantConfig, ScenarioConfig
 from kinetosis.envs.occupants.cabin import Cabin, CabinSeat, load_cabin
-from kinetosis.envs.occupants.camera import (
-    SHARE_NAMES,
-    CameraConfig,
-    EyeCamera,
-    VehiclePose,
-    VisionQuantisation,
-    route_preview_point,
-)
-from kinetosis.envs.occupants.points import GRAVITY
+from kinetosis.envs.occupants.camera import SHARE_NAMES, CameraConfig, EyeCamera, VisionQuantisation
 from kinetosis.envs.occupants.tasks import GazeSchedule
+from kinetosis.envs.sickness.occupant_meters import body_pose, seat_motion
 from kinetosis.envs.sickness.salter import SalterMeter, load_salter_weights
 from kinetosis.envs.sickness.svc import SVCMeter, load_svc_parameters
 from pydantic import Field, PositiveFloat, PositiveInt, model_validator
@@ -270,16 +263,6 @@ def _speed_action(simulation: DriveSimulation, cruise: float, gain: float) -> np
     return action
 
 
-def _body_pose(simulation: DriveSimulation, cog_height: float) -> VehiclePose:
-    """World pose of each body from the route start: the route point moved by e_y, heading plus e_ψ."""
-    s, e_y, e_psi = simulation.frame.T
-    here, start = simulation.route.query(s), simulation.route.query(np.zeros(1))
-    outputs = simulation.last_outputs
-    return VehiclePose(x=here.x - start.x[0] - e_y * np.sin(here.heading),
-                       y=here.y - start.y[0] + e_y * np.cos(here.heading), heading=here.heading + e_psi,
-                       roll=outputs.roll[:, -1], pitch=outputs.pitch[:, -1], cog_height=np.full(s.shape, cog_height))
-
-
 def run_study(config: CaseStudyConfig, quick: bool = False) -> StudyResult:
     """Drive the study's vehicle and meter every condition (see the module docstring); one vehicle, M occupants."""
     started = time.perf_counter()
@@ -295,7 +278,7 @@ def run_study(config: CaseStudyConfig, quick: bool = False) -> StudyResult:
     n_conditions = len(seats)
     salter = SalterMeter(load_salter_weights(config.salter_weights), (1, n_conditions), simulation.fs)
     svc = SVCMeter(load_svc_parameters(config.svc_parameters), (1, n_conditions), simulation.dt)
-    facing_sign = np.array([[1.0, 1.0, 1.0] if seat.facing == "forward" else [-1.0, -1.0, 1.0] for seat in seats])
+    body_to_occupant = simulation.points.body_to_occupant[::3]  # each condition's seat point (seat, backrest, floor)
     uses_anticipation = np.array([condition.anticipation_term for condition in setup.conditions])
     cog_height = float(simulation.vehicle.params.sprung_cog_height)
 
@@ -314,18 +297,14 @@ def run_study(config: CaseStudyConfig, quick: bool = False) -> StudyResult:
     for step in range(n_steps):
         result = simulation.step(_speed_action(simulation, cruise, config.speed_gain))
         if step % config.vision_every == 0:
-            pose = _body_pose(simulation, cog_height)
-            preview = route_preview_point(simulation.route, simulation.frame[:, 0], PREVIEW_DISTANCE)
+            pose, preview = body_pose(simulation, np.arange(1), cog_height, PREVIEW_DISTANCE)
             yaw, pitch = gaze_yaw[step][None, :], gaze_pitch[step][None, :]
             shares = camera.shares(seat_index, yaw, pitch, pose)
             seen = camera.anticipation(seat_index, yaw, pitch, pose, preview)
             anticipation = np.where(uses_anticipation, seen, 1.0)
-        table = simulation.last_occupant_table  # (1, M, 3 surfaces, 6, k)
-        seat_force = np.moveaxis(table[:, :, 0, 0:3, :], -1, -2)  # (1, M, k, 3), static 1 g removed
-        salter.update(seat_force, shares, anticipation)
-        omega = simulation.last_outputs.angular_velocity[:, None] * facing_sign[None, :, None, :]  # (1, M, k, 3)
-        specific_force = seat_force + np.array([0.0, 0.0, GRAVITY])
-        svc.update(np.broadcast_to(omega, specific_force.shape), specific_force)
+        seat = seat_motion(simulation, body_to_occupant)  # (1, k, M, 3) each, the head moving with the seat
+        salter.update(np.moveaxis(seat.dynamic_specific_force, 1, 2), shares, anticipation)
+        svc.update(np.moveaxis(seat.angular_velocity, 1, 2), np.moveaxis(seat.specific_force, 1, 2))
         misc[step], msi[step] = salter.misc[0], svc.msi[0]
         share_sum += shares[0]
         seen_sum += seen[0]
