@@ -56,6 +56,12 @@ progress gain for the speed-limit driver, whose measured sums (seed 0) are: prog
 msdv 2.97 m²/s³, comfort 639 m²/s³, lane 19.5 m² s, energy 48.2 MJ, speed_excess 0.90 m²/s
 (``benchmarks/bench_envs.py --reward-sums``; the method is in ``kinetosis.envs.reward``).
 
+Sickness-model terms: svc_msi (ΔMSI of the 6-DOF SVC model, %) and salter_misc (ΔMISC of Salter et al.'s
+vision–motion model), weight 0 and meters off by default; ``sickness={"svc": {...}, "salter": {...}}`` turns
+them on (``kinetosis.envs.sickness.occupant_meters``: parameters, cabin, gaze task, vision refresh, seat-fixed
+or head–neck motion), and then ``info["svc_msi"]``, ``info["salter_misc"]`` and ``info["salter_time_to_misc6"]``
+hold each occupant's MSI [%], MISC and time to MISC 6 [s] (NaN until reached).
+
 ## Starting State
 
 At static equilibrium on the lane centre at the route start, at ``initial_speed_kmh`` (60 km/h); a fresh

@@ -32,7 +32,8 @@ enter the reward.
 
 As BusBridge: ``Σ w_i · term_i`` over progress, time, msdv (here Wf on seat x, y and z combined),
 comfort (ISO 2631-1 total value, 12 seated axes), lane, net energy (MJ; regeneration makes it
-negative), speed excess and terminal penalties; every term in ``info["reward_terms"]``.
+negative), speed excess and terminal penalties, and the sickness-model terms svc_msi and salter_misc (weight
+0 and meters off unless ``sickness`` turns them on, as BusBridge); every term in ``info["reward_terms"]``.
 
 Default weights (``CAR_REWARD_WEIGHTS``): progress +1, time −0.01, msdv −0.1, comfort −0.02, lane −3,
 energy −3 (battery energy), speed_excess −1, terminal −100, occupants' worst; each term's episode sum is
