@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from kinetosis.envs.car_route import car_scenario
 from kinetosis.envs.config import ConfigError
-from kinetosis.envs.drive import DriveSimulation
+from kinetosis.envs.drive import DriveSimulation, load_scenario
 from kinetosis.envs.drive_env import batch_info
 from kinetosis.envs.occupants.camera import route_preview_point
 from kinetosis.envs.occupants.head_neck import HeadNeckFilter, load_head_neck
@@ -234,3 +234,12 @@ def test_body_pose_and_preview_point_agree_with_the_camera_modules_route_point()
     np.testing.assert_allclose(offset, np.abs(e_y), rtol=1e-9, atol=1e-12)  # moved by |e_y| along the normal
     np.testing.assert_allclose(pose.heading - simulation.route.query(s).heading, e_psi, rtol=0, atol=1e-12)
     np.testing.assert_array_equal(pose.roll, simulation.last_outputs.roll[vehicles, -1])
+
+
+def test_the_shipped_sickness_scenario_meters_every_occupant_and_prices_the_increments():
+    config = load_scenario("carroute_salter_sickness")
+    assert config.sickness.svc.motion_source == "head_neck" and config.sickness.salter.motion_source == "seat_fixed"
+    simulation = _started(config)
+    terms = _drive(simulation, 21)
+    assert sum(step["salter_misc"][0] for step in terms) > 0.0  # one 2-s interval closed
+    assert config.reward.svc_msi < 0.0 and config.reward.salter_misc < 0.0
