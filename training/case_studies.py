@@ -43,7 +43,7 @@ from kinetosis.envs.drive import ACTION_NAMES, KMH, ActionMode, DriveSimulation,
 from kinetosis.envs.occupants.cabin import Cabin, CabinSeat, load_cabin
 from kinetosis.envs.occupants.camera import SHARE_NAMES, CameraConfig, EyeCamera, VisionQuantisation
 from kinetosis.envs.occupants.tasks import GazeSchedule
-from kinetosis.envs.sickness.occupant_meters import body_pose, seat_motion
+from kinetosis.envs.sickness.occupant_meters import body_pose, seat_motion, seat_points
 from kinetosis.envs.sickness.salter import SalterMeter, load_salter_weights
 from kinetosis.envs.sickness.svc import SVCMeter, load_svc_parameters
 from pydantic import Field, PositiveFloat, PositiveInt, model_validator
@@ -278,7 +278,7 @@ def run_study(config: CaseStudyConfig, quick: bool = False) -> StudyResult:
     n_conditions = len(seats)
     salter = SalterMeter(load_salter_weights(config.salter_weights), (1, n_conditions), simulation.fs)
     svc = SVCMeter(load_svc_parameters(config.svc_parameters), (1, n_conditions), simulation.dt)
-    body_to_occupant = simulation.points.body_to_occupant[::3]  # each condition's seat point (seat, backrest, floor)
+    condition_points = seat_points(simulation.points)
     uses_anticipation = np.array([condition.anticipation_term for condition in setup.conditions])
     cog_height = float(simulation.vehicle.params.sprung_cog_height)
 
@@ -302,7 +302,7 @@ def run_study(config: CaseStudyConfig, quick: bool = False) -> StudyResult:
             shares = camera.shares(seat_index, yaw, pitch, pose)
             seen = camera.anticipation(seat_index, yaw, pitch, pose, preview)
             anticipation = np.where(uses_anticipation, seen, 1.0)
-        seat = seat_motion(simulation, body_to_occupant)  # (1, k, M, 3) each, the head moving with the seat
+        seat = seat_motion(simulation, condition_points)  # (1, k, M, 3) each, the head moving with the seat
         salter.update(np.moveaxis(seat.dynamic_specific_force, 1, 2), shares, anticipation)
         svc.update(np.moveaxis(seat.angular_velocity, 1, 2), np.moveaxis(seat.specific_force, 1, 2))
         misc[step], msi[step] = salter.misc[0], svc.msi[0]

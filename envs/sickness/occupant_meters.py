@@ -5,9 +5,8 @@ every physics sample of each policy step after the chassis has run (``update(sim
 M occupants at once. Each meter is optional; each reads either the seat's motion or the head's
 (``motion_source``, issue 9: the head–neck model of :mod:`~kinetosis.envs.occupants.head_neck`):
 
-* ``seat_fixed``: the occupant's seat-surface point — dynamic specific force x, y, z of
-  ``DriveSimulation.last_occupant_table`` and the body's angular velocity in the occupant frame — the head
-  moving rigidly with the seat;
+* ``seat_fixed``: the occupant's seat-pan point (specific force and the body's angular motion in the occupant
+  frame, as the seat surface of ``DriveSimulation.last_occupant_table``) — the head moving rigidly with the seat;
 * ``head_neck``: the head's specific force and angular velocity from one :class:`HeadNeckFilter` per occupant
   (shared by both meters), driven by that seat motion.
 
@@ -40,7 +39,7 @@ from kinetosis.envs.occupants.camera import (
     VisionQuantisation,
 )
 from kinetosis.envs.occupants.head_neck import GazeMode, HeadMotionSource, HeadNeckFilter, load_head_neck
-from kinetosis.envs.occupants.points import GRAVITY, OccupantMotion
+from kinetosis.envs.occupants.points import OccupantMotion, OccupantPoints, occupant_motion
 from kinetosis.envs.occupants.tasks import FixedGaze, GazeSchedule
 from kinetosis.envs.sickness.salter import SalterMeter, load_salter_weights
 from kinetosis.envs.sickness.svc import SVCMeter, load_svc_parameters
@@ -189,19 +188,21 @@ def body_pose(simulation: DriveSimulation, vehicles: np.ndarray, cog_height: flo
     return pose, np.stack([x[ahead], y[ahead], np.zeros(s.shape)], -1)
 
 
-def seat_motion(simulation: DriveSimulation, body_to_occupant: np.ndarray) -> OccupantMotion:
-    """Every occupant's seat-point motion of the last policy step, shapes (N, k, M, 3), occupant frame.
+def seat_points(points: OccupantPoints) -> OccupantPoints:
+    """The seat-pan point of every occupant from a simulation's points (seat, backrest, floor per occupant)."""
+    return OccupantPoints(names=points.names[::3], positions=points.positions[::3],
+                          body_to_occupant=points.body_to_occupant[::3], seat_index=points.seat_index[::3])
 
-    Specific force with gravity (+|g| on z) from ``last_occupant_table``'s seat surface; angular velocity and
-    acceleration: the body's, rotated by each occupant's ``body_to_occupant`` (M, 3, 3).
+
+def seat_motion(simulation: DriveSimulation, points: OccupantPoints) -> OccupantMotion:
+    """Every occupant's seat-pan motion over the last policy step, shapes (N, k, M, 3), occupant frame.
+
+    The rigid-body kinematics of :func:`~kinetosis.envs.occupants.points.occupant_motion` (with the sprung seat's
+    heave) at the :func:`seat_points` only: the same values as ``last_occupant_table``'s seat surface, whose
+    other points the meters do not need. Specific force with gravity (+|g| on z), the body's angular velocity and
+    acceleration in the occupant frame.
     """
-    table = simulation.last_occupant_table  # (N, M, 3 surfaces, 6 components, k)
-    force = np.moveaxis(table[:, :, 0, 0:3, :], -1, 1)  # (N, k, M, 3), static 1 g removed
-    force = force + np.array([0.0, 0.0, GRAVITY])
-    alpha = np.moveaxis(table[:, :, 0, 3:6, :], -1, 1)
-    # ω_occupant = R ω_body for each occupant: (N, k, 3) × (M, 3, 3) → (N, k, M, 3)
-    omega = np.einsum("nki,mji->nkmj", simulation.last_outputs.angular_velocity, body_to_occupant)
-    return OccupantMotion(specific_force=force, angular_velocity=omega, angular_acceleration=alpha, gravity=GRAVITY)
+    return occupant_motion(simulation.last_outputs, points)
 
 
 class SicknessMeters:
@@ -219,8 +220,7 @@ class SicknessMeters:
         self.config = config
         self.shape = (simulation.n, simulation.n_occupants)
         self.policy_dt = simulation.config.policy_dt
-        seat_points = np.arange(simulation.n_occupants) * 3  # seat, backrest, floor per occupant
-        self.body_to_occupant = simulation.points.body_to_occupant[seat_points]
+        self.seat_points = seat_points(simulation.points)
         self.head_neck = (HeadNeckFilter(load_head_neck().parameters, simulation.fs, self.shape, gaze=config.head_gaze)
                           if config.uses_head_neck else None)
         self.svc = (SVCMeter(load_svc_parameters(config.svc.parameters), self.shape, simulation.dt)
@@ -296,7 +296,7 @@ class SicknessMeters:
         Call after the chassis step and after ``simulation.steps`` and ``simulation.time`` have advanced (the
         vision refresh counts policy steps since each vehicle's reset; the gaze is taken at the step's mid time).
         """
-        seat = seat_motion(simulation, self.body_to_occupant)
+        seat = seat_motion(simulation, self.seat_points)
         head = self.head_neck.step(seat) if self.head_neck is not None else None
         self.last_head_motion = head.motion if head is not None else None
         increments = SicknessIncrement(svc_msi=np.zeros(self.shape), salter_misc=np.zeros(self.shape))

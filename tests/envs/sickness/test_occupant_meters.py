@@ -119,9 +119,11 @@ def test_switching_the_svc_meter_from_seat_fixed_to_head_neck_changes_its_input_
         simulation = _started(config, 1, seed=5)
         inputs[source] = (*_recorded_svc_inputs(simulation, 30), simulation.sickness.svc_msi[0, 0])
     seat = _seat_record(inputs["seat_fixed"][2])
-    # seat_fixed: exactly the logged seat-pan signal plus 1 g, and the body rate in the occupant frame
-    np.testing.assert_array_equal(inputs["seat_fixed"][1], np.moveaxis(seat.specific_force, 1, 2))
-    np.testing.assert_array_equal(inputs["seat_fixed"][0], np.moveaxis(seat.angular_velocity, 1, 2))
+    # seat_fixed: the logged seat-pan signal plus 1 g (to rounding), and the body rate in the occupant frame
+    np.testing.assert_allclose(inputs["seat_fixed"][1], np.moveaxis(seat.specific_force, 1, 2), rtol=1e-12,
+                               atol=1e-12)
+    np.testing.assert_allclose(inputs["seat_fixed"][0], np.moveaxis(seat.angular_velocity, 1, 2), rtol=1e-12,
+                               atol=1e-15)
     # head_neck: same drive (same seat signals) but the meter reads the head of an offline head-neck model
     np.testing.assert_array_equal(_seat_record(inputs["head_neck"][2]).specific_force, seat.specific_force)
     head = HeadNeckFilter(load_head_neck().parameters, 200.0, (1, 1)).step(seat).motion
@@ -153,7 +155,7 @@ def test_switching_the_salter_meter_to_head_neck_changes_its_motion_input():
         _drive(simulation, 10, log)
         fed[source] = (np.concatenate(captured, axis=2), log)
     table = np.concatenate([entry[0] for entry in fed["seat_fixed"][1]], axis=-1)
-    np.testing.assert_array_equal(fed["seat_fixed"][0], np.moveaxis(table[:, :, 0, 0:3], -1, 2))
+    np.testing.assert_allclose(fed["seat_fixed"][0], np.moveaxis(table[:, :, 0, 0:3], -1, 2), rtol=1e-12, atol=1e-12)
     difference = fed["head_neck"][0] - fed["seat_fixed"][0]
     assert np.sqrt(np.mean(difference[..., 2] ** 2)) > 1e-2  # vertical head vs seat force [m/s²]
 
