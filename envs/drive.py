@@ -28,6 +28,7 @@ Approximations (documented, deliberate):
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -721,10 +722,22 @@ class DriveSimulation:
         ordinary driving never reaches.
         """
         values = self.observation_values()
-        columns = [np.asarray(values[f.name], dtype=np.float64).reshape(self.n, f.width) / f.scale
-                   for f in self.observation_layout()]
-        observation = np.concatenate(columns, axis=1)
-        return np.clip(observation, -OBSERVATION_BOUND, OBSERVATION_BOUND).astype(np.float32)
+        fields, scales = self._observation_columns
+        observation = np.empty((self.n, scales.size))
+        for name, columns, width in fields:
+            observation[:, columns] = np.reshape(values[name], (self.n, width))
+        np.divide(observation, scales, out=observation)
+        # clip to ±bound (NaN stays NaN, as with np.clip)
+        np.minimum(np.maximum(observation, -OBSERVATION_BOUND, out=observation), OBSERVATION_BOUND, out=observation)
+        return observation.astype(np.float32)
+
+    @functools.cached_property
+    def _observation_columns(self) -> tuple[tuple[tuple[str, slice, int], ...], np.ndarray]:
+        """(name, column slice, width) of every observation field, and the (D,) row of their scales."""
+        layout = self.observation_layout()
+        slices = observation_slices(layout)
+        return (tuple((field.name, slices[field.name], field.width) for field in layout),
+                np.concatenate([np.full(field.width, field.scale) for field in layout]))
 
 
 @dataclass(frozen=True)

@@ -89,43 +89,50 @@ def channel_coefficients(points: OccupantPoints, channels: np.ndarray,
     return coefficients, seat_column
 
 
-@numba.njit(cache=True, inline="always")
-def _channel_signal(coefficients, c, t0, t1, t2, alpha0, alpha1, alpha2, omega0, omega1, omega2, omega_squared):
-    """Occupant-point signal of channel ``c`` at one sample, seat heave aside (module docstring, step 1).
-
-    Scalars in, and the coefficients indexed in place: a row view per call would cost an allocation.
-    """
-    value = (coefficients[c, 0] * t0 + coefficients[c, 1] * t1 + coefficients[c, 2] * t2
-             + coefficients[c, 3] * alpha0 + coefficients[c, 4] * alpha1 + coefficients[c, 5] * alpha2)
-    spin = coefficients[c, 6] * omega0 + coefficients[c, 7] * omega1 + coefficients[c, 8] * omega2
-    reach = coefficients[c, 9] * omega0 + coefficients[c, 10] * omega1 + coefficients[c, 11] * omega2
-    return value + (spin * reach - coefficients[c, 12] * omega_squared)  # ω × (ω × r) = ω (ω·r) − r |ω|²
+@numba.njit(cache=True)
+def _load_state(state, i, z0, z1, first):
+    """Copy vehicle ``i``'s filter state (n_sections, N, channels, 2) into columns ``first...`` of z0, z1."""
+    for s in range(state.shape[0]):
+        for c in range(state.shape[2]):
+            z0[s, first + c] = state[s, i, c, 0]
+            z1[s, first + c] = state[s, i, c, 1]
 
 
-@numba.njit(cache=True, inline="always")
-def _weighted(x, sections, n_sections, state, i, c):
-    """One sample through channel ``c``'s sections, transposed direct form II (as scipy.signal.sosfilt)."""
-    for s in range(n_sections[c]):
-        y = sections[c, s, 0] * x + state[s, i, c, 0]
-        state[s, i, c, 0] = sections[c, s, 1] * x - sections[c, s, 4] * y + state[s, i, c, 1]
-        state[s, i, c, 1] = sections[c, s, 2] * x - sections[c, s, 5] * y
-        x = y
-    return x
+@numba.njit(cache=True)
+def _store_state(state, i, z0, z1, first):
+    """Inverse of :func:`_load_state`."""
+    for s in range(state.shape[0]):
+        for c in range(state.shape[2]):
+            state[s, i, c, 0] = z0[s, first + c]
+            state[s, i, c, 1] = z1[s, first + c]
 
 
 @numba.njit(cache=True)
 def _chain_kernel(accel_cog, omega, alpha, roll, pitch, seat_accel, gravity, fs,
-                  msdv_coefficients, msdv_seat, msdv_sections, msdv_n_sections, msdv_state, msdv_squared,
-                  msdv_increment,
-                  comfort_coefficients, comfort_seat, comfort_sections, comfort_n_sections, comfort_state,
-                  comfort_mean_square, comfort_k_squared, comfort_occupant, decay, comfort_dose):
+                  coefficients, seat_channels, seat_columns, sections,
+                  msdv_state, msdv_squared, msdv_increment,
+                  comfort_state, comfort_mean_square, comfort_k_squared, comfort_occupant, decay, comfort_dose):
+    """Every channel (MSDV ones first, then comfort ones) in structure-of-arrays form, so the loops over channels
+    vectorise; each channel's own operations run in a fixed order, so a vehicle's bits do not depend on N."""
     n_vehicles, n_samples = accel_cog.shape[0], accel_cog.shape[1]
-    n_msdv, n_comfort = msdv_coefficients.shape[0], comfort_coefficients.shape[0]
-    msdv_sum = np.empty(n_msdv)
-    comfort_sum = np.empty(n_comfort)
+    n_channels, n_sections = coefficients.shape[1], sections.shape[0]
+    n_msdv = msdv_state.shape[2]
+    z0, z1 = np.empty((n_sections, n_channels)), np.empty((n_sections, n_channels))
+    x = np.empty(n_channels)
+    total = np.empty(n_channels)
+    mean_square = np.empty(n_channels - n_msdv)
+    a0, a1, a2, b0, b1, b2 = coefficients[0], coefficients[1], coefficients[2], coefficients[3], coefficients[4], \
+        coefficients[5]
+    spin0, spin1, spin2, r0, r1, r2 = coefficients[6], coefficients[7], coefficients[8], coefficients[9], \
+        coefficients[10], coefficients[11]
+    centripetal, static = coefficients[12], coefficients[13]
     for i in range(n_vehicles):
-        msdv_sum[:] = 0.0
-        comfort_sum[:] = 0.0
+        z0[:] = 0.0  # rows past a meter's own sections are pass-through ones, whose state stays zero
+        z1[:] = 0.0
+        _load_state(msdv_state, i, z0, z1, 0)
+        _load_state(comfort_state, i, z0, z1, n_msdv)
+        mean_square[:] = comfort_mean_square[i]
+        total[:] = 0.0
         for j in range(n_samples):
             # a_cog + |g| u with u = (−sin θ, sin φ cos θ, cos φ cos θ) (points.gravity_up_in_body)
             cos_pitch = np.cos(pitch[i, j])
@@ -135,30 +142,38 @@ def _chain_kernel(accel_cog, omega, alpha, roll, pitch, seat_accel, gravity, fs,
             alpha0, alpha1, alpha2 = alpha[i, j, 0], alpha[i, j, 1], alpha[i, j, 2]
             omega0, omega1, omega2 = omega[i, j, 0], omega[i, j, 1], omega[i, j, 2]
             omega_squared = omega0 * omega0 + omega1 * omega1 + omega2 * omega2
-            for c in range(n_msdv):
-                x = _channel_signal(msdv_coefficients, c, t0, t1, t2, alpha0, alpha1, alpha2,
-                                    omega0, omega1, omega2, omega_squared)
-                if msdv_seat[c] >= 0:
-                    x += seat_accel[i, j, msdv_seat[c]]
-                weighted = _weighted(x - msdv_coefficients[c, 13], msdv_sections, msdv_n_sections, msdv_state, i, c)
-                msdv_sum[c] += weighted * weighted
-            for c in range(n_comfort):
-                x = _channel_signal(comfort_coefficients, c, t0, t1, t2, alpha0, alpha1, alpha2,
-                                    omega0, omega1, omega2, omega_squared)
-                if comfort_seat[c] >= 0:
-                    x += seat_accel[i, j, comfort_seat[c]]
-                weighted = _weighted(x - comfort_coefficients[c, 13], comfort_sections, comfort_n_sections,
-                                     comfort_state, i, c)
-                squared = weighted * weighted
-                comfort_sum[c] += squared
+            for c in range(n_channels):  # occupant-point signal, module docstring step 1
+                value = (a0[c] * t0 + a1[c] * t1 + a2[c] * t2 + b0[c] * alpha0 + b1[c] * alpha1 + b2[c] * alpha2)
+                spin = spin0[c] * omega0 + spin1[c] * omega1 + spin2[c] * omega2
+                reach = r0[c] * omega0 + r1[c] * omega1 + r2[c] * omega2
+                x[c] = value + (spin * reach - centripetal[c] * omega_squared)  # ω × (ω × r) = ω (ω·r) − r |ω|²
+            for q in range(seat_channels.shape[0]):
+                x[seat_channels[q]] += seat_accel[i, j, seat_columns[q]]
+            for c in range(n_channels):
+                x[c] = x[c] - static[c]
+            for s in range(n_sections):  # transposed direct form II, as scipy.signal.sosfilt
+                g0, g1, g2, f1, f2 = sections[s, 0], sections[s, 1], sections[s, 2], sections[s, 3], sections[s, 4]
+                state0, state1 = z0[s], z1[s]
+                for c in range(n_channels):
+                    y = g0[c] * x[c] + state0[c]
+                    state0[c] = g1[c] * x[c] - f1[c] * y + state1[c]
+                    state1[c] = g2[c] * x[c] - f2[c] * y
+                    x[c] = y
+            for c in range(n_channels):
+                total[c] += x[c] * x[c]
+            for c in range(n_channels - n_msdv):
+                squared = x[n_msdv + c] * x[n_msdv + c]
                 # ISO 2631-1 eq. 4, discrete: y[n] = (1 − α) a_w² + α y[n−1]
-                comfort_mean_square[i, c] = (1.0 - decay) * squared + decay * comfort_mean_square[i, c]
+                mean_square[c] = (1.0 - decay) * squared + decay * mean_square[c]
+        _store_state(msdv_state, i, z0, z1, 0)
+        _store_state(comfort_state, i, z0, z1, n_msdv)
+        comfort_mean_square[i] = mean_square
         for c in range(n_msdv):
-            msdv_increment[i, c] = msdv_sum[c] / fs  # ISO 2631-1 eq. D.1, rectangle sum
+            msdv_increment[i, c] = total[c] / fs  # ISO 2631-1 eq. D.1, rectangle sum
             msdv_squared[i, c] += msdv_increment[i, c]
         comfort_dose[i, :] = 0.0
-        for c in range(n_comfort):  # ISO 2631-1 eq. 9: Σ_i k_i² a_w,i²
-            comfort_dose[i, comfort_occupant[c]] += comfort_k_squared[c] * comfort_sum[c]
+        for c in range(n_channels - n_msdv):  # ISO 2631-1 eq. 9: Σ_i k_i² a_w,i²
+            comfort_dose[i, comfort_occupant[c]] += comfort_k_squared[c] * total[n_msdv + c]
         comfort_dose[i, :] /= fs
 
 
@@ -210,19 +225,33 @@ class OccupantMeterChain:
         if comfort_channels.shape != (n_occupants * n_axes, 2):
             raise ValueError(f"comfort_channels must have shape ({n_occupants * n_axes}, 2) for comfort_meter "
                              f"{comfort_meter.shape} x {n_axes} axes, got {comfort_channels.shape}")
-        self._msdv_coefficients, self._msdv_seat = channel_coefficients(points, msdv_channels, gravity)
-        self._comfort_coefficients, self._comfort_seat = channel_coefficients(points, comfort_channels, gravity)
-        self._seat_columns = int(max(self._msdv_seat.max(initial=-1), self._comfort_seat.max(initial=-1))) + 1
+        msdv_coefficients, msdv_seat = channel_coefficients(points, msdv_channels, gravity)
+        comfort_coefficients, comfort_seat = channel_coefficients(points, comfort_channels, gravity)
+        seat_column = np.concatenate([msdv_seat, comfort_seat])
+        self._seat_columns = int(seat_column.max(initial=-1)) + 1
+        # structure of arrays over every channel, MSDV channels first: (14, C) coefficients, seat-heave pairs
+        self._coefficients = np.ascontiguousarray(np.concatenate([msdv_coefficients, comfort_coefficients]).T)
+        self._seat_channels = np.flatnonzero(seat_column >= 0)
+        self._seat_column = seat_column[self._seat_channels]
         msdv_buffers, comfort_buffers = msdv_meter.buffers(), comfort_meter.buffers()
-        # sections per channel (the MSDV meter's one weighting for all; comfort: its axis's, repeated per occupant)
-        self._msdv_sections = np.repeat(msdv_buffers.sections, n_msdv, axis=0)
-        self._msdv_n_sections = np.full(n_msdv, msdv_buffers.n_sections[0], dtype=np.int64)
-        self._comfort_sections = np.tile(comfort_buffers.sections, (n_occupants, 1, 1))
-        self._comfort_n_sections = np.tile(comfort_buffers.n_sections, n_occupants).astype(np.int64)
+        # sections per channel (the MSDV meter's one weighting for all; comfort: its axis's, repeated per occupant),
+        # padded with pass-through sections [1, 0, 0, 1, 0, 0] (exact: their state stays zero) to one count
+        n_sections_max = max(msdv_buffers.sections.shape[1], comfort_buffers.sections.shape[1])
+        per_channel = np.zeros((n_msdv + n_occupants * n_axes, n_sections_max, 6))
+        per_channel[:n_msdv, : msdv_buffers.sections.shape[1]] = msdv_buffers.sections
+        per_channel[n_msdv:, : comfort_buffers.sections.shape[1]] = np.tile(comfort_buffers.sections,
+                                                                            (n_occupants, 1, 1))
+        n_sections = np.concatenate([np.full(n_msdv, msdv_buffers.n_sections[0]),
+                                     np.tile(comfort_buffers.n_sections, n_occupants)])
+        unused = np.arange(n_sections_max)[None, :] >= n_sections[:, None]
+        per_channel[unused] = [1.0, 0.0, 0.0, 1.0, 0.0, 0.0]
+        self._sections = np.ascontiguousarray(per_channel[:, :, [0, 1, 2, 4, 5]].transpose(1, 2, 0))  # (S, 5, C)
         self._comfort_k_squared = np.tile(comfort_meter.k_squared, n_occupants)
         self._comfort_occupant = np.repeat(np.arange(n_occupants, dtype=np.int64), n_axes)
-        self._msdv_increment = np.empty((self.n, n_msdv))
-        self._comfort_dose = np.empty((self.n, n_occupants))
+        # the meters update these arrays in place for their whole life (StreamingBuffers): take the views once
+        self._msdv_state, self._msdv_squared = _per_vehicle(msdv_buffers, self.n)
+        self._comfort_state, self._comfort_mean_square = _per_vehicle(comfort_buffers, self.n)
+        self._n_msdv = n_msdv
 
     def update(self, outputs: ChassisOutputs) -> tuple[np.ndarray, np.ndarray]:
         """Advance both meters over the step's chassis outputs (fields of shape (N, k, ...)).
@@ -234,25 +263,22 @@ class OccupantMeterChain:
         comfort_dose_increment : ndarray, shape comfort_meter.shape
             Σ_i k_i² Σ_n a_w,i² Δt this step [m²/s³] (``ComfortStep.dose_increment``).
         """
-        accel_cog = outputs.accel_cog
+        accel_cog, seat_accel = outputs.accel_cog, outputs.seat_heave_accel
         if accel_cog.ndim != 3 or accel_cog.shape[0] != self.n or accel_cog.shape[2] != 3:
             raise ValueError(f"outputs.accel_cog must have shape ({self.n}, k, 3), got {accel_cog.shape}")
-        for label in ("angular_velocity", "angular_acceleration"):
-            if getattr(outputs, label).shape != accel_cog.shape:
-                raise ValueError(f"outputs.{label}: shape {getattr(outputs, label).shape}, "
-                                 f"expected accel_cog's {accel_cog.shape}")
-        seat_accel = outputs.seat_heave_accel
         if seat_accel.shape[-1] < self._seat_columns:
             raise ValueError(f"points: seat index {self._seat_columns - 1} out of range; this vehicle has "
                              f"{seat_accel.shape[-1]} sprung seats")
-        msdv_state, msdv_squared = _per_vehicle(self.msdv_meter.buffers(), self.n)
-        comfort_state, comfort_mean_square = _per_vehicle(self.comfort_meter.buffers(), self.n)
+        lead = accel_cog.shape[:2]
+        if (outputs.angular_velocity.shape != accel_cog.shape or outputs.angular_acceleration.shape != accel_cog.shape
+                or outputs.roll.shape != lead or outputs.pitch.shape != lead or seat_accel.shape[:2] != lead):
+            raise ValueError(f"outputs: angular_velocity, angular_acceleration must have accel_cog's shape "
+                             f"{accel_cog.shape}, roll, pitch and seat_heave_accel its leading {lead}")
+        msdv_increment = np.empty((self.n, self._n_msdv))
+        comfort_dose = np.empty(self.comfort_meter.shape)
         _chain_kernel(accel_cog, outputs.angular_velocity, outputs.angular_acceleration, outputs.roll, outputs.pitch,
-                      seat_accel, self.gravity, self.msdv_meter.fs,
-                      self._msdv_coefficients, self._msdv_seat, self._msdv_sections, self._msdv_n_sections,
-                      msdv_state, msdv_squared, self._msdv_increment,
-                      self._comfort_coefficients, self._comfort_seat, self._comfort_sections,
-                      self._comfort_n_sections, comfort_state, comfort_mean_square, self._comfort_k_squared,
-                      self._comfort_occupant, self.comfort_meter.alpha, self._comfort_dose)
-        return (self._msdv_increment.reshape(self.msdv_meter.shape).copy(),
-                self._comfort_dose.copy())
+                      seat_accel, self.gravity, self.msdv_meter.fs, self._coefficients, self._seat_channels,
+                      self._seat_column, self._sections, self._msdv_state, self._msdv_squared, msdv_increment,
+                      self._comfort_state, self._comfort_mean_square, self._comfort_k_squared,
+                      self._comfort_occupant, self.comfort_meter.alpha, comfort_dose)
+        return msdv_increment.reshape(self.msdv_meter.shape), comfort_dose

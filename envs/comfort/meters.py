@@ -76,6 +76,7 @@ class StreamingBuffers(NamedTuple):
 
     ``envs/fused.py`` advances :class:`MSDVMeter` and :class:`ComfortMeter` through these arrays (the same
     recursions as their ``update``), so that ``reset``, ``msdv_squared`` and ``total_mean_square`` keep working.
+    They stay the same array objects for the meter's life (``update`` and ``reset`` write into them).
 
     Attributes
     ----------

@@ -18,6 +18,7 @@ AXES = ("seat_x", "seat_y", "seat_z", "seat_roll", "seat_pitch", "seat_yaw",
         "backrest_x", "backrest_y", "backrest_z", "floor_x", "floor_y", "floor_z")  # iso_comfort: Wd, Wk, We, Wc
 SURFACE_COLUMN = {"seat": 0, "backrest": 1, "floor": 2}
 COMPONENT = {"x": 0, "y": 1, "z": 2, "roll": 3, "pitch": 4, "yaw": 5}
+THREE_SECTION_AXES = ("seat_x", "seat_roll", "backrest_y")  # Wd, We, Wd: fewer sections than Wf's four
 
 
 def _points() -> OccupantPoints:
@@ -50,8 +51,8 @@ def _outputs(rng, n, k=20, n_seats=2) -> ChassisOutputs:
     return ChassisOutputs(**fields)
 
 
-def _meters(n, msdv_axes):
-    return MSDVMeter(FS, (n, 2, len(msdv_axes))), ComfortMeter(FS, (n, 2), preset="iso_comfort", axes=AXES)
+def _meters(n, msdv_axes, comfort_axes=AXES):
+    return MSDVMeter(FS, (n, 2, len(msdv_axes))), ComfortMeter(FS, (n, 2), preset="iso_comfort", axes=comfort_axes)
 
 
 def _reference_chunk(outputs, points, channels):
@@ -61,21 +62,22 @@ def _reference_chunk(outputs, points, channels):
     return np.moveaxis(table[:, :, channels[:, 0], channels[:, 1]], 1, -1)
 
 
-def _chain(points, n, msdv_axes):
-    msdv_meter, comfort_meter = _meters(n, msdv_axes)
+def _chain(points, n, msdv_axes, comfort_axes=AXES):
+    msdv_meter, comfort_meter = _meters(n, msdv_axes, comfort_axes)
     chain = OccupantMeterChain(points, msdv_meter, _channels(f"seat_{a}" for a in msdv_axes), comfort_meter,
-                               _channels(AXES))
+                               _channels(comfort_axes))
     return chain, msdv_meter, comfort_meter
 
 
-@settings(max_examples=8, deadline=None)
-@given(st.integers(0, 2**32 - 1), st.sampled_from([("z",), ("x", "y", "z")]), st.integers(1, 4))
-def test_chain_equals_occupant_motion_and_the_meters_update(seed, msdv_axes, n):
+@settings(max_examples=10, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([("z",), ("x", "y", "z")]), st.integers(1, 4),
+       st.sampled_from([AXES, THREE_SECTION_AXES]))
+def test_chain_equals_occupant_motion_and_the_meters_update(seed, msdv_axes, n, comfort_axes):
     rng = np.random.default_rng(seed)
     points = _points()
-    chain, fused_msdv, fused_comfort = _chain(points, n, msdv_axes)
-    reference_msdv, reference_comfort = _meters(n, msdv_axes)
-    msdv_channels, comfort_channels = _channels(f"seat_{a}" for a in msdv_axes), _channels(AXES)
+    chain, fused_msdv, fused_comfort = _chain(points, n, msdv_axes, comfort_axes)
+    reference_msdv, reference_comfort = _meters(n, msdv_axes, comfort_axes)
+    msdv_channels, comfort_channels = _channels(f"seat_{a}" for a in msdv_axes), _channels(comfort_axes)
     for step in range(6):
         outputs = _outputs(rng, n)
         if step == 3:  # a masked reset in between restarts both alike
@@ -86,7 +88,7 @@ def test_chain_equals_occupant_motion_and_the_meters_update(seed, msdv_axes, n):
         expected_msdv = reference_msdv.update(_reference_chunk(outputs, points, msdv_channels).reshape(
             n, 2, len(msdv_axes), -1))
         expected_comfort = reference_comfort.update(_reference_chunk(outputs, points, comfort_channels).reshape(
-            n, 2, len(AXES), -1))
+            n, 2, len(comfort_axes), -1))
         np.testing.assert_allclose(msdv_increment, expected_msdv, rtol=1e-11, atol=0)
         np.testing.assert_allclose(comfort_increment, expected_comfort.dose_increment, rtol=1e-11, atol=0)
         np.testing.assert_allclose(fused_msdv.msdv_squared, reference_msdv.msdv_squared, rtol=1e-11, atol=0)
@@ -181,3 +183,11 @@ def test_drive_simulation_meters_equal_the_reference_meters_on_its_occupant_tabl
                                    rtol=1e-10)
         np.testing.assert_allclose(result.reward_terms["msdv"], expected_msdv.sum(axis=(1, 2)), rtol=1e-10)
     assert np.all(reference_msdv.msdv_squared > 0) and np.all(np.isfinite(result.reward))
+
+
+def test_outputs_of_mismatched_shapes_are_rejected():
+    points = _points()
+    chain, _, _ = _chain(points, 2, ("z",))
+    outputs = _outputs(np.random.default_rng(0), 2)
+    with pytest.raises(ValueError, match="roll, pitch and seat_heave_accel"):
+        chain.update(replace(outputs, roll=outputs.roll[:, :5]))
