@@ -245,3 +245,33 @@ def test_the_shipped_sickness_scenario_meters_every_occupant_and_prices_the_incr
     terms = _drive(simulation, 21)
     assert sum(step["salter_misc"][0] for step in terms) > 0.0  # one 2-s interval closed
     assert config.reward.svc_msi < 0.0 and config.reward.salter_misc < 0.0
+
+
+def test_the_camera_pitches_with_the_head_under_head_neck_and_a_head_fixed_gaze():
+    pitches = {}
+    for source in ("seat_fixed", "head_neck"):
+        config = car_scenario(road_class="D",
+                              sickness={"salter": {"motion_source": source}, "head_gaze": "head_fixed"})
+        simulation = _started(config, 1, seed=8)
+        camera, seen = simulation.sickness.camera, []
+        shares = camera.shares
+
+        def recording(seats, yaw, pitch, pose, shares=shares, seen=seen):
+            seen.append(np.array(pitch))
+            return shares(seats, yaw, pitch, pose)
+
+        camera.shares = recording
+        log: list = []
+        _drive(simulation, 15, log)
+        pitches[source] = (np.stack(seen), log)
+    np.testing.assert_array_equal(pitches["seat_fixed"][0], 0.0)  # the task's forward gaze, the head on the seat
+    # head_neck: the head's pitch θ relative to the torso at each step's last sample, from an offline filter
+    table = np.concatenate([entry[0] for entry in pitches["head_neck"][1]], axis=-1)  # (1, M, 3, 6, T)
+    omega = np.concatenate([entry[1] for entry in pitches["head_neck"][1]], axis=1)  # (1, T, 3), forward seats
+    seat = OccupantMotion(specific_force=np.moveaxis(table[:, :, 0, 0:3], -1, 1) + np.array([0.0, 0.0, GRAVITY]),
+                          angular_velocity=np.repeat(omega[:, :, None], table.shape[1], axis=2),
+                          angular_acceleration=np.moveaxis(table[:, :, 0, 3:6], -1, 1), gravity=GRAVITY)
+    head_pitch = HeadNeckFilter(load_head_neck().parameters, 200.0, (1, 4), gaze="head_fixed").step(seat).camera_offset
+    expected = head_pitch[0, 19::20, :, 2]  # (steps, M)
+    np.testing.assert_allclose(pitches["head_neck"][0][:, 0], expected, rtol=1e-9, atol=1e-12)
+    assert np.max(np.abs(expected)) > 1e-4  # rad: the camera really moves
