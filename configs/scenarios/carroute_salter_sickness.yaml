@@ -1,9 +1,9 @@
 # CarRoute-v0 on Salter et al.'s provocation route with both sickness models metered and in the reward, the car
-# driven as an automated one: every occupant reads (Salter's reading gaze), the 6-DOF SVC model reads the head of
-# the head-neck model, the vision-motion model the seat rails (its weights were fitted to seat-rail accelerations).
-# The two sickness weights follow envs/reward.py's method: the progress gain over the term's episode sum for the
-# speed-limit driver (seed 0, 230.6 s, 2.45 km): svc_msi 0.147 % -> -20, salter_misc 21.8 MISC -> -0.1 (each
-# rounded to one significant figure); the other weights are CarRoute's defaults.
+# driven by the speed-limit driver, who looks ahead, while the passengers read (Salter's reading gaze); the 6-DOF
+# SVC model reads the head of the head-neck model, the vision-motion model the seat rails (its weights were fitted
+# to seat-rail accelerations). The two sickness weights follow envs/reward.py's method: the progress gain over the
+# term's episode sum (worst occupant) for the speed-limit driver (seed 0, 230.6 s, 2.45 km): svc_msi 0.147 % -> -20,
+# salter_misc 21.8 MISC -> -0.1 (one significant figure); the other weights are CarRoute's defaults.
 vehicle: car_saloon
 powertrain: ev_saloon
 aero: car
@@ -26,6 +26,7 @@ sickness:
     weights: salter_original
     cabin: saloon
     gaze: {kind: read}
+    occupant_gaze: {driver: {kind: fixed}}
     anticipation_term: true
     preview_distance: {value: 40.0, unit: m, tag: recalled, source: 'Salter et al. 2019: path marker 40 m ahead'}
     vision_every: 2

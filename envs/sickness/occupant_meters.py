@@ -81,6 +81,8 @@ class SalterMeterConfig(FrozenModel):
         the occupant's vehicle ``seat``.
     gaze : GazeSchedule
         Task (gaze schedule, occupant frame) of every occupant; default looking ahead.
+    occupant_gaze : dict of str to GazeSchedule
+        Tasks of named occupants that differ from ``gaze`` (e.g. the driver looks ahead, passengers read).
     anticipation_term : bool
         True: An from the camera (is the path point ``preview_distance`` ahead in view); False: An ≡ 1.
     preview_distance : float
@@ -98,6 +100,7 @@ class SalterMeterConfig(FrozenModel):
     cabin: str | None = None
     cabin_seats: tuple[str, ...] | None = None
     gaze: GazeSchedule = FixedGaze()
+    occupant_gaze: dict[str, GazeSchedule] = {}
     anticipation_term: bool = True
     preview_distance: tagged(PositiveFloat) = 40.0
     vision_every: PositiveInt = 1
@@ -256,6 +259,15 @@ class SicknessMeters:
                 raise ValueError(f"sickness.salter.cabin_seats: occupant {occupant.name!r} faces {occupant.facing} but "
                                  f"cabin seat {cabin.seats[index].name!r} faces {cabin.seats[index].facing}")
         self.seat_index = np.array(seat_index, dtype=np.intp)
+        names = [occupant.name for occupant in occupants]
+        unknown = sorted(set(salter.occupant_gaze) - set(names))
+        if unknown:
+            raise ValueError(f"sickness.salter.occupant_gaze: no occupant named {', '.join(unknown)}; occupants: "
+                             f"{', '.join(names)}")
+        schedules = [salter.occupant_gaze.get(name, salter.gaze) for name in names]
+        # each distinct task once, with the occupant columns it drives
+        self.tasks = [(task, np.array([m for m, other in enumerate(schedules) if other == task]))
+                      for index, task in enumerate(schedules) if task not in schedules[:index]]
         self.camera = EyeCamera(cabin, CameraConfig(),
                                 quantisation=VisionQuantisation(gaze=float(np.radians(salter.gaze_step_deg))))
         self.salter = SalterMeter(load_salter_weights(salter.weights), self.shape, simulation.fs)
@@ -321,9 +333,12 @@ class SicknessMeters:
         due = np.flatnonzero((simulation.steps - 1) % salter.vision_every == 0)
         if due.size == 0:
             return
-        yaw, pitch = salter.gaze.gaze(simulation.time[due] - 0.5 * self.policy_dt)  # (n_due,) each
-        yaw = np.broadcast_to(yaw[:, None], (due.size, self.shape[1]))
-        pitch = pitch[:, None] + pitch_offset[due]
+        mid_step = simulation.time[due] - 0.5 * self.policy_dt
+        yaw, pitch = np.empty((due.size, self.shape[1])), pitch_offset[due].copy()
+        for task, columns in self.tasks:  # distinct gaze schedules (one unless occupant_gaze names others)
+            task_yaw, task_pitch = task.gaze(mid_step)  # (n_due,) each
+            yaw[:, columns] = task_yaw[:, None]
+            pitch[:, columns] += task_pitch[:, None]
         pose, preview = body_pose(simulation, due, self.cog_height, salter.preview_distance)
         self.shares[due] = self.camera.shares(self.seat_index, yaw, pitch, pose)
         if salter.anticipation_term:

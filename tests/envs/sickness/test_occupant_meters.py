@@ -16,6 +16,7 @@ from kinetosis.envs.drive_env import batch_info
 from kinetosis.envs.occupants.camera import route_preview_point
 from kinetosis.envs.occupants.head_neck import HeadNeckFilter, load_head_neck
 from kinetosis.envs.occupants.points import GRAVITY, OccupantMotion
+from kinetosis.envs.occupants.tasks import ReadingGaze
 from kinetosis.envs.reward import REWARD_TERMS, RewardWeights
 from kinetosis.envs.sickness.occupant_meters import body_pose
 from kinetosis.envs.sickness.svc import SVCMeter, load_svc_parameters
@@ -275,3 +276,27 @@ def test_the_camera_pitches_with_the_head_under_head_neck_and_a_head_fixed_gaze(
     expected = head_pitch[0, 19::20, :, 2]  # (steps, M)
     np.testing.assert_allclose(pitches["head_neck"][0][:, 0], expected, rtol=1e-9, atol=1e-12)
     assert np.max(np.abs(expected)) > 1e-4  # rad: the camera really moves
+
+
+def test_named_occupants_can_have_their_own_task():
+    reading = ReadingGaze()
+    sickness = {"salter": {"gaze": {"kind": "read"}, "occupant_gaze": {"driver": {"kind": "fixed"}}}}
+    simulation = _started(car_scenario(road_class="A", sickness=sickness))
+    camera, seen = simulation.sickness.camera, []
+    shares = camera.shares
+
+    def recording(seats, yaw, pitch, pose):
+        seen.append((np.array(yaw), np.array(pitch)))
+        return shares(seats, yaw, pitch, pose)
+
+    camera.shares = recording
+    _drive(simulation, 5)
+    yaw = np.stack([entry[0] for entry in seen])[:, 0]  # (steps, M)
+    pitch = np.stack([entry[1] for entry in seen])[:, 0]
+    np.testing.assert_array_equal(yaw[:, 0], 0.0)
+    np.testing.assert_array_equal(pitch[:, 0], 0.0)  # the driver looks ahead
+    # the passengers read: the gaze drops to the display, atan2(drop, distance), and sweeps the line in yaw
+    np.testing.assert_allclose(pitch[:, 1:], np.arctan2(reading.display_drop, reading.display_distance), rtol=1e-12)
+    assert np.all(np.abs(yaw[:, 1:]) <= reading.line_half_width + 1e-12) and np.ptp(yaw[:, 1]) > 0.0
+    with pytest.raises(ValueError, match="sickness.salter.occupant_gaze: no occupant named pilot"):
+        DriveSimulation(car_scenario(sickness={"salter": {"occupant_gaze": {"pilot": {"kind": "fixed"}}}}))
