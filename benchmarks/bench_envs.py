@@ -10,6 +10,12 @@ scatter by ±20 % between runs, so compare ratios within one run.
 
 Targets (issue 5): single ≥ 2,000 steps/s; vector N = 256 ≥ 50,000 env-steps/s.
 
+A second table times one stage of the step, the occupant signals and ISO 2631-1 meters: the compiled chain
+that the step runs (``envs/fused.py``) against the numpy reference path it replaced (``occupant_motion``, the
+per-occupant table, ``MSDVMeter.update`` and ``ComfortMeter.update``) on the same chassis outputs, at N = 1 and
+the largest N; the ratio is what the chain gains, and the stage's share of the step what is left for it to gain.
+The load average is printed first, since the machine may be shared.
+
 ``--reward-sums`` instead drives one episode of each env with the speed-limit driver (seed 0) and prints each
 reward term's episode sum, raw and weighted: the measurement behind the default weights.
 
@@ -30,6 +36,9 @@ import time  # noqa: E402
 import gymnasium as gym  # noqa: E402
 import kinetosis.envs  # noqa: E402, F401  (registers the ids)
 import numpy as np  # noqa: E402
+from kinetosis.envs.comfort.meters import ComfortMeter, MSDVMeter  # noqa: E402
+from kinetosis.envs.drive import ACTION_NAMES, DriveSimulation  # noqa: E402
+from kinetosis.envs.occupants.points import occupant_motion  # noqa: E402
 
 ENV_IDS = ("kinetosis/BusBridge-v0", "kinetosis/CarRoute-v0")
 SINGLE_TARGET = 2_000.0  # steps/s
@@ -70,6 +79,43 @@ def _vector_rate(env_id: str, n_envs: int, steps: int, repeats: int) -> float:
         rates.append(n_envs * steps / (time.perf_counter() - start))
     env.close()
     return statistics.median(rates)
+
+
+def _median_seconds(call, repeats: int, number: int) -> float:
+    """Median over ``repeats`` of the mean time of ``number`` calls [s]."""
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(number):
+            call()
+        times.append((time.perf_counter() - start) / number)
+    return statistics.median(times)
+
+
+def _meter_stage(env_id: str, n_envs: int, repeats: int) -> tuple[float, float, float]:
+    """Median µs per policy step of the compiled meter chain, of the numpy reference path, and of the whole step."""
+    config = gym.make(env_id).unwrapped.simulation.config
+    simulation = DriveSimulation(config, n_envs)
+    simulation.reset(np.ones(n_envs, dtype=bool), np.random.SeedSequence(0).spawn(n_envs))
+    action = np.zeros((n_envs, len(ACTION_NAMES[config.action_mode])))
+    for _ in range(5):
+        simulation.step(action)
+    outputs = simulation.last_outputs
+    shape = simulation.msdv_meter.shape
+    msdv_meter = MSDVMeter(simulation.fs, shape)
+    comfort_meter = ComfortMeter(simulation.fs, shape[:2], preset=config.comfort_preset)
+    msdv_index, comfort_index = simulation._msdv_index, simulation._comfort_index
+
+    def reference() -> None:
+        table = simulation._occupant_table(occupant_motion(outputs, simulation.points))
+        msdv_meter.update(table[:, :, msdv_index[:, 0], msdv_index[:, 1], :])
+        comfort_meter.update(table[:, :, comfort_index[:, 0], comfort_index[:, 1], :])
+
+    number = max(2, 2000 // n_envs)
+    chain = _median_seconds(lambda: simulation._meter_chain.update(outputs), repeats, number)
+    numpy_path = _median_seconds(reference, repeats, number)
+    step = _median_seconds(lambda: simulation.step(action), repeats, number)
+    return 1e6 * chain, 1e6 * numpy_path, 1e6 * step
 
 
 def _highway_rate(steps: int, repeats: int) -> float | None:
@@ -126,6 +172,8 @@ def main() -> None:
         return
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
+    print(f"load average (1, 5, 15 min): {', '.join(f'{load:.2f}' for load in os.getloadavg())} "
+          f"on {os.cpu_count()} CPUs; this process pinned to one")
     print(f"{'case':44s} {'steps/s':>12s} {'target':>10s} {'ratio':>7s}")
     highway = _highway_rate(args.steps, args.repeats)
     if highway is not None:
@@ -140,6 +188,13 @@ def main() -> None:
             target = VECTOR_TARGET if n_envs == 256 else None
             shown = f"{target:10,.0f} {rate / target:7.2f}" if target else f"{'':>10s} {'':>7s}"
             print(f"{env_id + f' vector N={n_envs}':44s} {rate:12,.0f} {shown}")
+    print(f"\n{'occupant signals + ISO meters, per step':44s} {'chain us':>9s} {'numpy us':>9s} {'ratio':>6s} "
+          f"{'step us':>9s} {'share':>6s}")
+    for env_id in ENV_IDS:
+        for n_envs in sorted({1, max(args.sizes)}):
+            chain, numpy_path, step = _meter_stage(env_id, n_envs, args.repeats)
+            print(f"{env_id + f' N={n_envs}':44s} {chain:9.1f} {numpy_path:9.1f} {numpy_path / chain:6.1f} "
+                  f"{step:9.1f} {chain / step:6.1%}")
 
 
 if __name__ == "__main__":
