@@ -280,7 +280,7 @@ def run_study(config: CaseStudyConfig, quick: bool = False) -> StudyResult:
     svc = SVCMeter(load_svc_parameters(config.svc_parameters), (1, n_conditions), simulation.dt)
     condition_points = seat_points(simulation.points)
     uses_anticipation = np.array([condition.anticipation_term for condition in setup.conditions])
-    cog_height = float(simulation.vehicle.params.sprung_cog_height)
+    cog_height = float(simulation.vehicle.aero_geometry[3])  # h_CoG [m]; bus and car alike
 
     policy_dt = simulation.config.policy_dt
     n_steps = int(round(duration / policy_dt))
