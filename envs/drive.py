@@ -707,7 +707,7 @@ class DriveSimulation:
             "preview_speed_limit": ahead.speed_limit,
             "preview_roughness": self._roughness_levels[ahead.surface_index],
             "wind_speed": wind_speed,
-            "wind_direction": np.stack([np.sin(wind_angle), np.cos(wind_angle)], axis=1),
+            "wind_direction": np.array([np.sin(wind_angle), np.cos(wind_angle)]).T,  # (N, 2): sin, cos
             "msdv": np.sqrt(self.msdv_meter.msdv_squared.sum(axis=-1)).max(axis=-1),
             "comfort_rms": np.sqrt(self.comfort_meter.total_mean_square).max(axis=-1),
             "state_of_charge": self.powertrain_state[:, POWERTRAIN_STATE["soc"]],
@@ -725,7 +725,7 @@ class DriveSimulation:
         fields, scales = self._observation_columns
         observation = np.empty((self.n, scales.size))
         for name, columns, width in fields:
-            observation[:, columns] = np.reshape(values[name], (self.n, width))
+            observation[:, columns] = values[name].reshape(self.n, width)
         np.divide(observation, scales, out=observation)
         # clip to ±bound (NaN stays NaN, as with np.clip)
         np.minimum(np.maximum(observation, -OBSERVATION_BOUND, out=observation), OBSERVATION_BOUND, out=observation)
