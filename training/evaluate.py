@@ -12,6 +12,11 @@ end with the time to MISC 6 (the scenario's ``sickness`` meters; where it has no
 :func:`~kinetosis.envs.sickness.occupant_meters.default_sickness` run for the evaluation, which leaves the
 observation and the reward unchanged); with travel time and energy (regenerated, net). Pass/fail against
 limits (a comfort reaction, an MSDV_z, an incidence) is judged on the worst occupant of the worst episode.
+The analysis also estimates the power spectral densities of each occupant's unweighted and weighted
+accelerations per axis (Welch, the ``kinetosis analyze`` settings: Hann window, 20-s segments with 50 %
+overlap, or the whole record as one segment when it is shorter): results.json holds them for every occupant
+of the first episode, and report.md shows them for each policy's worst occupant (largest a_v) of that
+episode, with the Wf band 0.1–0.5 Hz and the comfort band marked and the Welch settings stated.
 Outputs in ``--out``: a terminal table, ``results.json``, ``results.csv`` and ``report.md`` with PNG plots;
 everything is computed and rendered before any file is written, each file through a rename.
 """
@@ -82,7 +87,7 @@ class PolicyEvaluation:
     episodes: list[dict[str, Any]]  # per episode: travel, energy, per-occupant metrics
     checks: dict[str, bool]
     first_episode: EpisodeRecord
-    analyses: dict[str, DriveAnalysis] = field(default_factory=dict)  # occupant -> analysis of episode 0
+    analyses: dict[str, DriveAnalysis] = field(default_factory=dict)  # occupant -> analysis (spectra too), episode 0
     seat_wf_z: dict[str, np.ndarray] = field(default_factory=dict)  # occupant -> Wf seat z, episode 0
 
     @property

@@ -2,8 +2,12 @@
 
 Figures (matplotlib Agg, off-screen) show the first episode of every policy: the speed profile over the
 route against the speed limit, the worst occupant's frequency-weighted seat accelerations, each occupant's
-MSDV_z accumulation, and each occupant's total value against the ISO 2631-1 Annex C bands; and, per
-policy and occupant, the ``kinetosis analyze`` figure of that occupant's drive.
+MSDV_z accumulation, and each occupant's total value against the ISO 2631-1 Annex C bands; per
+policy and occupant, the ``kinetosis analyze`` figure of that occupant's drive; and, per policy, the Welch
+PSDs of the worst occupant's unweighted and weighted accelerations per axis (the ``kinetosis analyze``
+spectra figure, Wf band 0.1–0.5 Hz and comfort band marked, Welch settings on the figure and in report.md).
+results.json holds the spectra of every occupant of the first episode in the ``kinetosis analyze`` report's
+format (``policies[i]["spectra"]``).
 """
 
 from __future__ import annotations
@@ -17,10 +21,12 @@ from pathlib import Path
 
 import numpy as np
 from kinetosis.envs.comfort import metrics
+from kinetosis.envs.comfort.spectra import COMFORT_BAND_HZ, SICKNESS_BAND_HZ, OccupantSpectra
 from kinetosis.envs.config import atomic_write_bytes, atomic_write_text
 from kinetosis.envs.drive import ScenarioConfig
 from kinetosis.envs.world.route import load_route
 from kinetosis.training.evaluate import Limits, PolicyEvaluation
+from kinetosis.training.spectra_plots import render_spectra
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
@@ -105,9 +111,24 @@ def results_json(results: Sequence[PolicyEvaluation], scenario: ScenarioConfig, 
         "seeds": [seed + k for k in range(n_episodes)],
         "preset": preset,
         "limits": limits.model_dump(),
-        "policies": [{"label": r.label, "summary": summary(r), "episodes": r.episodes} for r in results],
+        "policies": [{"label": r.label, "summary": summary(r), "episodes": r.episodes, "spectra": spectra_json(r)}
+                     for r in results],
     }
     return json.dumps(document, indent=2, allow_nan=False) + "\n"
+
+
+def spectra_json(result: PolicyEvaluation) -> dict:
+    """The first episode's occupant spectra of one policy, each in the ``kinetosis analyze`` report's format.
+
+    Returns
+    -------
+    dict
+        ``episode`` (0) and its ``seed``, ``worst_occupant`` (largest total value a_v in that episode, the one
+        the spectra figure shows) and ``occupants``: name -> the analyze report's ``spectra`` entry (Welch
+        settings, bands, frequencies in Hz, unweighted and weighted PSD per axis).
+    """
+    return {"episode": 0, "seed": result.first_episode.seed, "worst_occupant": _worst_occupant(result),
+            "occupants": {name: analysis.report["spectra"] for name, analysis in result.analyses.items()}}
 
 
 def results_csv(results: Sequence[PolicyEvaluation]) -> str:
@@ -163,6 +184,7 @@ def speed_profile_png(results: Sequence[PolicyEvaluation], scenario: ScenarioCon
 
 
 def _worst_occupant(result: PolicyEvaluation) -> str:
+    """The occupant with the largest total value a_v in the first episode."""
     occupants = result.episodes[0]["occupants"]
     return max(occupants, key=lambda name: occupants[name]["total_value"])
 
@@ -229,9 +251,17 @@ def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", text).strip("_")
 
 
+def spectra_caption(spectra: OccupantSpectra) -> str:
+    """What a spectra figure shows, with its Welch settings, for report.md."""
+    return (f"Power spectral densities of the unweighted and ISO 2631-1 weighted accelerations per axis (shaded: "
+            f"Wf band {SICKNESS_BAND_HZ[0]:g}–{SICKNESS_BAND_HZ[1]:g} Hz; dashed: comfort band "
+            f"{COMFORT_BAND_HZ[0]:g}–{COMFORT_BAND_HZ[1]:g} Hz). {spectra.settings.describe()}; weighting "
+            f"{spectra.start}. Every occupant's spectra are in results.json (`policies[].spectra`).")
+
+
 def report_markdown(results: Sequence[PolicyEvaluation], scenario_name: str, n_episodes: int, seed: int,
-                    figures: Sequence[tuple[str, str]]) -> str:
-    """report.md: the summary table, the checks and the figures."""
+                    figures: Sequence[tuple[str, str, str]]) -> str:
+    """report.md: the summary table, the checks and the figures, each (title, file name, caption or "")."""
     lines = [f"# Evaluation on `{scenario_name}`", "",
              f"{n_episodes} episode(s) per policy, seeds {seed}..{seed + n_episodes - 1}, deterministic actions.", "",
              "| policy | occupant | a_v (m/s²) | reaction | MSDV_z (m/s^1.5) | incidence (%) | MSDV_xy | MSI (%) "
@@ -257,8 +287,8 @@ def report_markdown(results: Sequence[PolicyEvaluation], scenario_name: str, n_e
     lines += ["", "Values are means over episodes; checks use the worst occupant of the worst episode. MSI: 6-DOF SVC "
               "model (Inoue et al. 2023); MISC: Salter et al. (2019), time to MISC 6 the earliest over the episodes "
               "('-': not reached or not measured).", ""]
-    for title, file_name in figures:
-        lines += [f"## {title}", "", f"![{title}]({file_name})", ""]
+    for title, file_name, caption in figures:
+        lines += [f"## {title}", "", f"![{title}]({file_name})", ""] + ([caption, ""] if caption else [])
     return "\n".join(lines)
 
 
@@ -266,22 +296,29 @@ def write_report(results: Sequence[PolicyEvaluation], scenario: ScenarioConfig, 
                  n_episodes: int, seed: int, limits: Limits, preset: str, out: Path, plots: bool = True) -> None:
     """Compute and render everything, then write each file atomically into ``out``."""
     files: dict[str, bytes] = {}
-    figures: list[tuple[str, str]] = []
+    figures: list[tuple[str, str, str]] = []
     if plots:
         from kinetosis.training.report_plots import render_drive_report
 
         fs = 1.0 / scenario.physics_dt
-        rendered = [("Speed profile", "speed_profile.png", speed_profile_png(results, scenario)),
-                    ("Weighted accelerations", "weighted_accelerations.png", weighted_accelerations_png(results, fs)),
-                    ("MSDV accumulation", "msdv_accumulation.png", msdv_accumulation_png(results, fs)),
-                    ("Comfort per occupant", "comfort_bands.png", comfort_bands_png(results))]
+        rendered = [("Speed profile", "speed_profile.png", speed_profile_png(results, scenario), ""),
+                    ("Weighted accelerations", "weighted_accelerations.png", weighted_accelerations_png(results, fs),
+                     ""),
+                    ("MSDV accumulation", "msdv_accumulation.png", msdv_accumulation_png(results, fs), ""),
+                    ("Comfort per occupant", "comfort_bands.png", comfort_bands_png(results), "")]
         for result in results:
             for name, analysis in result.analyses.items():
                 rendered.append((f"{result.label}: {name} (first episode)",
-                                 f"drive_{_slug(result.label)}_{_slug(name)}.png", render_drive_report(analysis)))
-        for title, file_name, png in rendered:
+                                 f"drive_{_slug(result.label)}_{_slug(name)}.png", render_drive_report(analysis), ""))
+        for result in results:
+            name = _worst_occupant(result)
+            spectra = result.analyses[name].spectra
+            title = f"{result.label}: {name} (worst a_v) occupant spectra, first episode"
+            rendered.append((title, f"spectra_{_slug(result.label)}_{_slug(name)}.png",
+                             render_spectra(spectra, title), spectra_caption(spectra)))
+        for title, file_name, png, caption in rendered:
             files[file_name] = png
-            figures.append((title, file_name))
+            figures.append((title, file_name, caption))
     files["results.json"] = results_json(results, scenario, scenario_name, n_episodes, seed, limits,
                                          preset).encode()
     files["results.csv"] = results_csv(results).encode()

@@ -7,8 +7,10 @@ import math
 
 import numpy as np
 import pytest
+import scipy.signal
 from kinetosis.agents.controllers import make_baseline
 from kinetosis.envs.comfort import metrics
+from kinetosis.envs.comfort.spectra import REST_PADDING_S
 from kinetosis.envs.comfort.weighting import weight
 from kinetosis.envs.drive import load_scenario
 from kinetosis.envs.drive_env import DriveVectorEnv, build_scenario
@@ -121,3 +123,49 @@ def test_clear_errors(tmp_path, capsys):
     assert main(["evaluate", "baseline:no_such", "--scenario", "busbridge_1yr_speed"]) == 2
     assert "unknown baseline 'no_such'" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
+
+
+def test_spectra_agree_with_scipy_welch_of_the_logged_signals_and_are_linked(tmp_path, scenario, logged):
+    signals, _ = logged
+    recorded = signals.astype(np.float32).astype(np.float64)  # evaluate keeps the occupant signals in float32
+    out = tmp_path / "report"
+    (result,) = evaluate(["baseline:speed_limit"], scenario, "short", 1, SEED, Limits(), out)
+    np.testing.assert_array_equal(result.first_episode.signals, recorded)
+    fs = 1.0 / scenario.physics_dt
+    n_samples = recorded.shape[-1]
+    # the documented defaults: Hann, 50 % overlap, mean removed per segment, 20-s segments or the whole record
+    nperseg = min(round(20.0 * fs), n_samples)
+    welch = {"fs": fs, "window": "hann", "nperseg": nperseg, "noverlap": nperseg // 2, "detrend": "constant",
+             "average": "mean"}
+    spectra = json.loads((out / "results.json").read_text())["policies"][0]["spectra"]
+    names = [occupant.name for occupant in scenario.occupants]
+    assert (spectra["episode"], spectra["seed"], list(spectra["occupants"])) == (0, SEED, names)
+    totals = {name: values["total_value"] for name, values in result.episodes[0]["occupants"].items()}
+    assert spectra["worst_occupant"] == max(totals, key=totals.get)
+    surfaces = {"seat": 0, "backrest": 1, "floor": 2}
+    components = {"x": 0, "y": 1, "z": 2, "roll": 3, "pitch": 4, "yaw": 5}
+    for m, name in enumerate(names):
+        entry = spectra["occupants"][name]
+        assert {key: entry["settings"][key] for key in ("window", "nperseg", "noverlap", "detrend", "average")} == {
+            **{key: welch[key] for key in ("window", "nperseg", "noverlap", "detrend", "average")}}
+        assert (entry["sickness_band_hz"], entry["comfort_band_hz"]) == ([0.1, 0.5], [0.5, 80.0])
+        for axis, factor in metrics.TOTAL_VALUE_PRESETS["iso_comfort"].items():
+            surface, component = axis.split("_")
+            raw = recorded[m, surfaces[surface], components[component]]
+            frequencies, raw_psd = scipy.signal.welch(raw, **welch)
+            # the weighting from rest: mean removed, zeros appended so the FFT's circular convolution is linear
+            padded = np.concatenate([raw - raw.mean(), np.zeros(round(REST_PADDING_S * fs))])
+            _, weighted_psd = scipy.signal.welch(weight(padded, fs, factor.weighting, method="fft")[:n_samples],
+                                                 **welch)
+            reported = entry["axes"][axis]
+            assert reported["weighting"] == factor.weighting
+            np.testing.assert_allclose(entry["frequencies_hz"], frequencies, rtol=1e-12)
+            np.testing.assert_allclose(reported["unweighted_psd"], raw_psd, rtol=1e-9, atol=1e-9 * raw_psd.max())
+            np.testing.assert_allclose(reported["weighted_psd"], weighted_psd, rtol=1e-9,
+                                       atol=1e-9 * weighted_psd.max())
+    figure = f"spectra_baseline_speed_limit_{spectra['worst_occupant']}.png"
+    assert (out / figure).read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
+    report = (out / "report.md").read_text()
+    assert f"]({figure})" in report
+    assert f"Welch: hann window, segments of {nperseg} samples ({nperseg / fs:g} s), 50% overlap" in report
+    assert "Wf band 0.1–0.5 Hz" in report
