@@ -69,10 +69,10 @@ def _chain(points, n, msdv_axes, comfort_axes=AXES):
     return chain, msdv_meter, comfort_meter
 
 
-@settings(max_examples=10, deadline=None)
-@given(st.integers(0, 2**32 - 1), st.sampled_from([("z",), ("x", "y", "z")]), st.integers(1, 4),
-       st.sampled_from([AXES, THREE_SECTION_AXES]))
-def test_chain_equals_occupant_motion_and_the_meters_update(seed, msdv_axes, n, comfort_axes):
+@pytest.mark.parametrize("comfort_axes", [AXES, THREE_SECTION_AXES])
+@settings(max_examples=6, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), msdv_axes=st.sampled_from([("z",), ("x", "y", "z")]), n=st.integers(1, 4))
+def test_chain_equals_occupant_motion_and_the_meters_update(comfort_axes, seed, msdv_axes, n):
     rng = np.random.default_rng(seed)
     points = _points()
     chain, fused_msdv, fused_comfort = _chain(points, n, msdv_axes, comfort_axes)
