@@ -248,10 +248,24 @@ class OccupantMeterChain:
         self._sections = np.ascontiguousarray(per_channel[:, :, [0, 1, 2, 4, 5]].transpose(1, 2, 0))  # (S, 5, C)
         self._comfort_k_squared = np.tile(comfort_meter.k_squared, n_occupants)
         self._comfort_occupant = np.repeat(np.arange(n_occupants, dtype=np.int64), n_axes)
-        # the meters update these arrays in place for their whole life (StreamingBuffers): take the views once
-        self._msdv_state, self._msdv_squared = _per_vehicle(msdv_buffers, self.n)
-        self._comfort_state, self._comfort_mean_square = _per_vehicle(comfort_buffers, self.n)
         self._n_msdv = n_msdv
+        self._take_views()
+
+    def _take_views(self) -> None:
+        """Views of the meters' carried state: they update these arrays in place for their whole life."""
+        self._msdv_state, self._msdv_squared = _per_vehicle(self.msdv_meter.buffers(), self.n)
+        self._comfort_state, self._comfort_mean_square = _per_vehicle(self.comfort_meter.buffers(), self.n)
+
+    def __getstate__(self) -> dict:
+        # a pickle (training checkpoints) would store the views as copies and break the aliasing: drop them
+        state = self.__dict__.copy()
+        for name in ("_msdv_state", "_msdv_squared", "_comfort_state", "_comfort_mean_square"):
+            del state[name]
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._take_views()
 
     def update(self, outputs: ChassisOutputs) -> tuple[np.ndarray, np.ndarray]:
         """Advance both meters over the step's chassis outputs (fields of shape (N, k, ...)).

@@ -191,3 +191,22 @@ def test_outputs_of_mismatched_shapes_are_rejected():
     outputs = _outputs(np.random.default_rng(0), 2)
     with pytest.raises(ValueError, match="roll, pitch and seat_heave_accel"):
         chain.update(replace(outputs, roll=outputs.roll[:, :5]))
+
+
+def test_a_pickled_chain_still_drives_its_meters():
+    """Training checkpoints pickle the simulation: after a round trip the chain must update the meters' own state."""
+    import pickle
+
+    from kinetosis.envs.drive import DriveSimulation, ScenarioConfig
+
+    simulation = DriveSimulation(ScenarioConfig(max_episode_seconds=5.0), 1)
+    simulation.reset(np.ones(1, dtype=bool), [np.random.SeedSequence(3)])
+    simulation.step(np.full((1, 1), 0.2))
+    copy = pickle.loads(pickle.dumps(simulation))
+    copy.step(np.full((1, 1), 0.2))
+    simulation.step(np.full((1, 1), 0.2))
+    np.testing.assert_array_equal(copy.msdv_meter.msdv_squared, simulation.msdv_meter.msdv_squared)
+    copy.reset(np.ones(1, dtype=bool), [np.random.SeedSequence(4)])
+    assert not copy.msdv_meter.msdv_squared.any()
+    copy.step(np.full((1, 1), 0.2))
+    assert copy.msdv_meter.msdv_squared.any(), "after unpickling, the chain must still feed the meters it reports"
