@@ -13,10 +13,11 @@ end with the time to MISC 6 (the scenario's ``sickness`` meters; where it has no
 observation and the reward unchanged); with travel time and energy (regenerated, net). Pass/fail against
 limits (a comfort reaction, an MSDV_z, an incidence) is judged on the worst occupant of the worst episode.
 The analysis also estimates the power spectral densities of each occupant's unweighted and weighted
-accelerations per axis (Welch, the ``kinetosis analyze`` settings: Hann window, 20-s segments with 50 %
-overlap, or the whole record as one segment when it is shorter): results.json holds them for every occupant
-of the first episode, and report.md shows them for each policy's worst occupant (largest a_v) of that
-episode, with the Wf band 0.1–0.5 Hz and the comfort band marked and the Welch settings stated.
+accelerations per axis (Welch, the ``kinetosis analyze`` settings: Hann window, 50 % overlap, segments of
+``--psd-segment`` s (default 20 s), or the whole record as one segment when it is shorter): results.json
+holds them for every occupant of the first episode, and report.md shows them for each policy's worst
+occupant (largest a_v) of that episode, with the Wf band 0.1–0.5 Hz and the comfort band marked and the
+Welch settings stated.
 Outputs in ``--out``: a terminal table, ``results.json``, ``results.csv`` and ``report.md`` with PNG plots;
 everything is computed and rendered before any file is written, each file through a rename.
 """
@@ -35,6 +36,7 @@ import numpy as np
 from kinetosis.agents.controllers import BASELINES, Controller, SB3Policy, make_baseline
 from kinetosis.agents.sb3 import load_model
 from kinetosis.envs.comfort import metrics
+from kinetosis.envs.comfort.spectra import MIN_SAMPLES as MIN_SEGMENT_SAMPLES
 from kinetosis.envs.comfort.spectra import weight_rows
 from kinetosis.envs.config import ConfigError, FrozenModel
 from kinetosis.envs.drive import ScenarioConfig, load_scenario
@@ -197,13 +199,20 @@ def sickness_metrics(record: EpisodeRecord, occupant: int) -> dict[str, float | 
     return {name: None if math.isnan(value) else float(value) for name, value in values.items()}
 
 
-def occupant_analysis(signals: np.ndarray, fs: float, preset: str, source: str) -> DriveAnalysis:
-    """``kinetosis analyze`` of one occupant's signals (3 surfaces, 6 components, T) on the preset's axes."""
+def occupant_analysis(signals: np.ndarray, fs: float, preset: str, source: str,
+                      psd_segment_s: float | None = None) -> DriveAnalysis:
+    """``kinetosis analyze`` of one occupant's signals (3 surfaces, 6 components, T) on the preset's axes.
+
+    ``psd_segment_s`` is the Welch segment length in s (None: the analyze default); a record shorter than it
+    is taken as one segment, as the default does, so an episode that ends early is still analysed.
+    """
     factors = metrics.resolve_preset(preset)
     columns = {f"{surface}_{component}": signals[i, j].astype(np.float64)
                for i, surface in enumerate(SURFACES) for j, component in enumerate(COMPONENTS)}
     chosen = {axis: columns[axis] for axis in factors}
-    return analyze_drive(DriveRecord(source, fs, chosen, {axis: axis for axis in chosen}), preset=preset)
+    record = DriveRecord(source, fs, chosen, {axis: axis for axis in chosen})
+    segment = None if psd_segment_s is None else min(psd_segment_s, record.duration_s)
+    return analyze_drive(record, preset=preset, psd_segment_s=segment)
 
 
 def seat_wf(signals: np.ndarray, fs: float) -> np.ndarray:
@@ -236,7 +245,8 @@ def occupant_metrics(analysis: DriveAnalysis, wf_xyz: np.ndarray, fs: float) -> 
 
 
 def evaluate_policy(label: str, controller: Controller, scenario: ScenarioConfig, n_episodes: int, seed: int,
-                    limits: Limits, preset: str = "iso_comfort") -> PolicyEvaluation:
+                    limits: Limits, preset: str = "iso_comfort", psd_segment_s: float | None = None
+                    ) -> PolicyEvaluation:
     """Run and analyse one policy (see the module docstring)."""
     fs = 1.0 / scenario.physics_dt
     names = tuple(occupant.name for occupant in scenario.occupants)
@@ -245,7 +255,7 @@ def evaluate_policy(label: str, controller: Controller, scenario: ScenarioConfig
     for k, record in enumerate(records):
         occupants = {}
         for m, name in enumerate(names):
-            analysis = occupant_analysis(record.signals[m], fs, preset, f"{label} episode {k} {name}")
+            analysis = occupant_analysis(record.signals[m], fs, preset, f"{label} episode {k} {name}", psd_segment_s)
             wf_xyz = seat_wf(record.signals[m], fs)
             occupants[name] = {**occupant_metrics(analysis, wf_xyz, fs), **sickness_metrics(record, m)}
             if k == 0:
@@ -277,16 +287,29 @@ def judge(episodes: Sequence[dict[str, Any]], limits: Limits) -> dict[str, bool]
     return {name: bool(ok) for name, ok in checks.items()}
 
 
+def check_psd_segment(psd_segment_s: float | None, scenario: ScenarioConfig) -> None:
+    """Raise :class:`ConfigError` unless the Welch segment length fits the scenario (None: the default)."""
+    if psd_segment_s is None:
+        return
+    shortest = MIN_SEGMENT_SAMPLES * scenario.physics_dt
+    if not (math.isfinite(psd_segment_s) and shortest <= psd_segment_s <= scenario.max_episode_seconds):
+        raise ConfigError(f"--psd-segment must be a Welch segment length between {shortest:g} s "
+                          f"({MIN_SEGMENT_SAMPLES} samples) and the episode cap {scenario.max_episode_seconds:g} s, "
+                          f"got {psd_segment_s!r}")
+
+
 def evaluate(policies: Sequence[str], scenario: ScenarioConfig, scenario_name: str, n_episodes: int, seed: int,
-             limits: Limits, out: Path, preset: str = "iso_comfort", plots: bool = True) -> list[PolicyEvaluation]:
+             limits: Limits, out: Path, preset: str = "iso_comfort", plots: bool = True,
+             psd_segment_s: float | None = None) -> list[PolicyEvaluation]:
     """Evaluate every policy side by side and write the report into ``out`` (see the module docstring)."""
     from kinetosis.training.reports import format_table, write_report
 
     if n_episodes < 1:
         raise ConfigError(f"--episodes must be >= 1, got {n_episodes}")
     metrics.resolve_preset(preset)
+    check_psd_segment(psd_segment_s, scenario)
     controllers = [parse_policy(spec, scenario) for spec in policies]  # every policy loads before any runs
-    results = [evaluate_policy(label, controller, scenario, n_episodes, seed, limits, preset)
+    results = [evaluate_policy(label, controller, scenario, n_episodes, seed, limits, preset, psd_segment_s)
                for label, controller in controllers]
     write_report(results, scenario, scenario_name, n_episodes, seed, limits, preset, out, plots=plots)
     print(format_table(results))
@@ -321,6 +344,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--max-msdv", type=float, help="largest seat MSDV_z allowed [m/s^1.5]")
     parser.add_argument("--max-incidence", type=float, help="largest vomiting incidence allowed [%%]")
     parser.add_argument("--allow-failures", action="store_true", help="do not fail on lane departure etc.")
+    parser.add_argument("--psd-segment", type=float, default=None, metavar="S",
+                        help="Welch segment length in s for the spectra (default 20 s, or the whole episode when "
+                        "shorter)")
     parser.add_argument("--no-plots", action="store_true", help="report.md without PNG plots")
     parser.set_defaults(func=run)
 
@@ -331,5 +357,5 @@ def run(args: argparse.Namespace) -> int:
                     allow_failures=args.allow_failures)
     scenario, name = resolve_scenario(args.scenario, args.policies)
     results = evaluate(args.policies, scenario, name, args.episodes, args.seed, limits, args.out, args.preset,
-                       plots=not args.no_plots)
+                       plots=not args.no_plots, psd_segment_s=args.psd_segment)
     return 0 if all(result.passed for result in results) else 1

@@ -16,7 +16,7 @@ from kinetosis.envs.drive import load_scenario
 from kinetosis.envs.drive_env import DriveVectorEnv, build_scenario
 from kinetosis.training import reports
 from kinetosis.training.cli import main
-from kinetosis.training.evaluate import Limits, evaluate, evaluate_policy
+from kinetosis.training.evaluate import Limits, evaluate, evaluate_policy, occupant_analysis
 
 SECONDS = 12.0
 SEED = 21
@@ -169,3 +169,26 @@ def test_spectra_agree_with_scipy_welch_of_the_logged_signals_and_are_linked(tmp
     assert f"]({figure})" in report
     assert f"Welch: hann window, segments of {nperseg} samples ({nperseg / fs:g} s), 50% overlap" in report
     assert "Wf band 0.1–0.5 Hz" in report
+
+
+def test_psd_segment_sets_the_welch_segments(tmp_path, scenario, logged, capsys):
+    signals, _ = logged
+    seat_z = signals[0, 0, 2].astype(np.float32).astype(np.float64)  # first occupant, seat, z
+    fs = 1.0 / scenario.physics_dt
+    result = evaluate_policy("speed_limit", make_baseline("speed_limit", scenario), scenario, 1, SEED, Limits(),
+                             psd_segment_s=4.0)
+    spectra = result.analyses[scenario.occupants[0].name].spectra
+    # 4-s Hann segments with 50 % overlap over 12 s: (2400 - 400) // (800 - 400) = 5 segments
+    assert (spectra.settings.nperseg, spectra.settings.n_segments) == (800, 5)
+    frequencies, psd = scipy.signal.welch(seat_z, fs=fs, window="hann", nperseg=800, noverlap=400)
+    np.testing.assert_allclose(spectra.frequencies_hz, frequencies, rtol=1e-12)
+    np.testing.assert_allclose(spectra.unweighted["seat_z"], psd, rtol=1e-9, atol=1e-9 * psd.max())
+    # an episode shorter than the segment is one segment over the whole record, as with the default
+    longer = occupant_analysis(signals[0], fs, "iso_comfort", "first occupant", psd_segment_s=60.0)
+    assert longer.spectra.settings.nperseg == signals.shape[-1]
+    for bad in ("0.01", "nan", "1201"):
+        assert main(["evaluate", "baseline:speed_limit", "--scenario", "busbridge_1yr_speed", "--psd-segment", bad,
+                     "--out", str(tmp_path / "o")]) == 2
+        assert "--psd-segment must be a Welch segment length between 0.04 s (8 samples) and the episode cap " \
+               "1200 s" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()
