@@ -38,6 +38,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
+import numba
 import numpy as np
 from kinetosis.envs.config import (
     ConfigError,
@@ -60,6 +61,7 @@ LOOP_CLOSURE_TOLERANCE_RAD = 1e-6
 _MAX_CELL_M = 1.0
 _MAX_CELL_TURN_RAD = 0.05
 _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(8)
+_REAL_FIELDS = 9  # s, x, y, heading, curvature, grade, speed limit, bridge position, distance to stop
 
 
 class SegmentConfig(FrozenModel):
@@ -235,6 +237,7 @@ class Route:
         """Index into :attr:`surface_names` per segment, shape (M,)."""
         self.bridge_spans: tuple[BridgeSpan, ...] = self._spans(bridges)
         self._segment_bridge_index = self._bridge_index_per_segment(bridges)
+        self._span_start = np.array([span.start for span in self.bridge_spans] + [np.nan])
         ends = self.segment_start[1:]
         self.stop_positions = np.array([end for end, seg in zip(ends, segments, strict=True) if seg.stop_at_end])
         """Arc lengths of the stop lines [m], ascending."""
@@ -337,8 +340,27 @@ class Route:
     def query(self, s: np.ndarray | float) -> RouteSample:
         """Route state at arc lengths ``s`` [m] of any shape (clamped to [0, length]).
 
-        Every output is elementwise in ``s``: a vehicle's values do not depend on the batch size.
+        Every output is elementwise in ``s``: a vehicle's values do not depend on the batch size. One compiled
+        pass over the positions (:func:`_query_kernel`); :meth:`query_numpy` is its reference.
         """
+        s = np.asarray(s, dtype=float)
+        shape = s.shape
+        reals = np.empty((_REAL_FIELDS,) + shape)
+        integers = np.empty((2,) + shape, dtype=np.int64)
+        on_bridge = np.empty(shape, dtype=bool)
+        _query_kernel(s.reshape(-1), self.segment_start, self._kappa_start, self._kappa_rate, self._heading_start,
+                      self._grid_s, self._grid_x, self._grid_y, self._grid_cos, self._grid_sin, self.segment_grade,
+                      self.segment_speed_limit, self.segment_surface_index, self._segment_bridge_index,
+                      self._span_start, self.stop_positions, reals.reshape(_REAL_FIELDS, -1),
+                      integers.reshape(2, -1), on_bridge.reshape(-1))
+        return RouteSample(
+            s=reals[0], x=reals[1], y=reals[2], heading=reals[3], curvature=reals[4], grade=reals[5],
+            speed_limit=reals[6], surface_index=integers[0], on_bridge=on_bridge, bridge_index=integers[1],
+            bridge_position=reals[7], distance_to_stop=reals[8],
+        )
+
+    def query_numpy(self, s: np.ndarray | float) -> RouteSample:
+        """The numpy reference of :meth:`query`: the same values to the bit, one array operation at a time."""
         s = np.clip(np.asarray(s, dtype=float), 0.0, self.length)
         segment = np.clip(np.searchsorted(self.segment_start, s, side="right") - 1, 0, len(self.segment_grade) - 1)
         u = s - self.segment_start[segment]
@@ -360,8 +382,7 @@ class Route:
 
         bridge_index = self._segment_bridge_index[segment]
         on_bridge = bridge_index >= 0
-        span_start = np.array([span.start for span in self.bridge_spans] + [np.nan])
-        bridge_position = np.where(on_bridge, s - span_start[bridge_index], np.nan)
+        bridge_position = np.where(on_bridge, s - self._span_start[bridge_index], np.nan)
 
         stops = np.concatenate([self.stop_positions, [np.inf]])
         next_stop = stops[np.searchsorted(self.stop_positions, s, side="left")]
@@ -390,6 +411,110 @@ class Route:
             raise ValueError(f"spacing must be > 0 m, got {spacing}")
         ahead = spacing * np.arange(1, int(n_points) + 1)
         return self.query(np.asarray(s, dtype=float)[..., None] + ahead)
+
+
+@numba.njit(cache=True, fastmath=False, inline="always")
+def _count_at_most(table, value, hint):
+    """How many entries of the ascending ``table`` are <= ``value`` (``np.searchsorted(side="right")``; NaN: all).
+
+    The search gallops forward from ``hint`` (the previous answer: positions along a path ascend), so a nearby
+    answer costs a few comparisons; any hint gives the same answer.
+    """
+    size = table.shape[0]
+    if value != value:
+        return size
+    if hint > 0 and table[hint - 1] > value:  # the answer is below the hint
+        low, high = 0, hint - 1
+    else:  # at least the hint: probe hint, hint + 1, hint + 3, hint + 7, ... until an entry exceeds value
+        low, high, step = hint, size, 1
+        while low + step - 1 < size:
+            probe = low + step - 1
+            if table[probe] > value:
+                high = probe
+                break
+            low = probe + 1
+            step *= 2
+    while low < high:  # entries before low are <= value, those from high on exceed it
+        middle = (low + high) // 2
+        if table[middle] <= value:
+            low = middle + 1
+        else:
+            high = middle
+    return low
+
+
+@numba.njit(cache=True, fastmath=False, inline="always")
+def _count_below(table, value):
+    """How many entries of the ascending ``table`` are < ``value`` (``np.searchsorted(side="left")``; NaN: all)."""
+    if value != value:
+        return table.shape[0]
+    low, high = 0, table.shape[0]
+    while low < high:
+        middle = (low + high) // 2
+        if table[middle] < value:
+            low = middle + 1
+        else:
+            high = middle
+    return low
+
+
+@numba.njit(cache=True, fastmath=False)
+def _query_kernel(s, segment_start, kappa_start, kappa_rate, heading_start, grid_s, grid_x, grid_y, grid_cos,
+                  grid_sin, segment_grade, segment_speed_limit, segment_surface_index, segment_bridge_index,
+                  span_start, stop_positions, reals, integers, on_bridge):
+    """:meth:`Route.query_numpy` per position, the same operations in the same order (the same bits).
+
+    ``reals`` (9, P) receives s clamped, x, y, heading, curvature, grade, speed limit, bridge position and
+    distance to stop; ``integers`` (2, P) the surface index and the bridge index; ``on_bridge`` (P,) whether
+    the position is on a span.
+    """
+    length = segment_start[segment_start.shape[0] - 1]
+    last_segment = segment_grade.shape[0] - 1
+    last_cell = grid_s.shape[0] - 2
+    segment_count, cell_count = 0, 0  # search hints: the previous position's answers
+    for p in range(s.shape[0]):
+        position = s[p]
+        if position < 0.0:
+            position = 0.0
+        elif position > length:
+            position = length
+        segment_count = _count_at_most(segment_start, position, segment_count)
+        segment = min(max(segment_count - 1, 0), last_segment)
+        u = position - segment_start[segment]
+        # ψ(u) = ψ0 + κ0 u + ½ κ' u², κ(u) = κ0 + κ' u (exact per segment, see Route.__init__)
+        heading = heading_start[segment] + kappa_start[segment] * u + 0.5 * kappa_rate[segment] * (u * u)
+        curvature = kappa_start[segment] + kappa_rate[segment] * u
+
+        cell_count = _count_at_most(grid_s, position, cell_count)
+        cell = min(max(cell_count - 1, 0), last_cell)
+        h = grid_s[cell + 1] - grid_s[cell]
+        t = (position - grid_s[cell]) / h
+        # cubic Hermite basis with the exact unit tangents at the cell ends
+        one_minus_t = 1 - t
+        h00 = (1 + 2 * t) * (one_minus_t * one_minus_t)
+        h10 = t * (one_minus_t * one_minus_t)
+        h01 = (t * t) * (3 - 2 * t)
+        h11 = (t * t) * (t - 1)
+        x = (h00 * grid_x[cell] + h01 * grid_x[cell + 1]
+             + h * (h10 * grid_cos[cell] + h11 * grid_cos[cell + 1]))
+        y = (h00 * grid_y[cell] + h01 * grid_y[cell + 1]
+             + h * (h10 * grid_sin[cell] + h11 * grid_sin[cell + 1]))
+
+        bridge_index = segment_bridge_index[segment]
+        stop = _count_below(stop_positions, position)
+        next_stop = stop_positions[stop] if stop < stop_positions.shape[0] else np.inf
+        reals[0, p] = position
+        reals[1, p] = x
+        reals[2, p] = y
+        reals[3, p] = heading
+        reals[4, p] = curvature
+        reals[5, p] = segment_grade[segment]
+        reals[6, p] = segment_speed_limit[segment]
+        reals[7, p] = position - span_start[bridge_index] if bridge_index >= 0 else np.nan
+        reals[8, p] = next_stop - position
+        integers[0, p] = segment_surface_index[segment]
+        integers[1, p] = bridge_index
+        on_bridge[p] = bridge_index >= 0
 
 
 def load_route(name_or_path: str | os.PathLike) -> Route:
