@@ -34,6 +34,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
+import numba
 import numpy as np
 from kinetosis.envs.config import FrozenModel, load_yaml, shipped_config, tagged
 from kinetosis.envs.world.route import ISO_8608_CLASSES, Route
@@ -327,8 +328,27 @@ class RoadProfile:
         """Left/right elevation [m] and slope dz/ds [-] at arc lengths ``s`` [m] of shape (N,) or (N, k).
 
         Positions of one vehicle in one call must lie within :attr:`chunk_length` of each other (e.g. the
-        front and rear axles over the physics samples of one policy step).
+        front and rear axles over the physics samples of one policy step). Two compiled passes (the chunk
+        window of every vehicle, then the Hermite evaluation); :meth:`elevation_numpy` is their reference.
         """
+        s = np.asarray(s, dtype=float)
+        _require(s.ndim >= 1 and s.shape[0] == self.n_vehicles, "s", f"shape {s.shape}",
+                 f"leading axis {self.n_vehicles}")
+        flat = s.reshape(self.n_vehicles, -1)
+        lowest = np.empty(self.n_vehicles, dtype=np.int64)
+        highest = np.empty(self.n_vehicles, dtype=np.int64)
+        finite, spread = _chunk_window(flat, self.chunk_length, lowest, highest)
+        _require(finite, "s", "non-finite values", "finite arc lengths [m]")
+        _require(spread <= 1, "s", f"a vehicle's positions spanning {np.ptp(flat, axis=1).max():.1f} m",
+                 f"positions of one vehicle within chunk_length = {self.chunk_length} m")
+        self._cover(lowest, highest)
+        values = np.empty((4,) + s.shape)
+        _hermite_kernel(flat, self._buffer, self._first_chunk, self.chunk_length, self.grid_spacing,
+                        self.points_per_chunk, values.reshape(4, self.n_vehicles, -1))
+        return RoadElevation(z_left=values[0], z_right=values[1], slope_left=values[2], slope_right=values[3])
+
+    def elevation_numpy(self, s: np.ndarray) -> RoadElevation:
+        """The numpy reference of :meth:`elevation`: the same values to the bit, one array operation at a time."""
         s = np.asarray(s, dtype=float)
         leading = f"leading axis {self.n_vehicles}"
         _require(s.ndim >= 1 and s.shape[0] == self.n_vehicles, "s", f"shape {s.shape}", leading)
@@ -375,6 +395,67 @@ class RoadProfile:
             parts.append(self.elevation(piece))
         return RoadElevation(*(np.concatenate([getattr(p, name) for p in parts], axis=1)
                                for name in RoadElevation.__dataclass_fields__))
+
+
+@numba.njit(cache=True, fastmath=False)
+def _chunk_window(flat, chunk_length, lowest, highest):
+    """Each vehicle's first and last chunk index of its positions ``flat`` (N, P), into ``lowest`` and ``highest``.
+
+    Returns whether every position is finite and the largest number of chunks a vehicle's positions span
+    beyond its first (``floor(min / chunk_length)`` as in :meth:`RoadProfile.elevation_numpy`).
+    """
+    finite = True
+    widest = 0
+    for i in range(flat.shape[0]):
+        smallest, largest = flat[i, 0], flat[i, 0]
+        for j in range(flat.shape[1]):
+            value = flat[i, j]
+            finite = finite and np.isfinite(value)
+            smallest = min(smallest, value)
+            largest = max(largest, value)
+        if not finite:
+            return False, 0
+        lowest[i] = np.int64(np.floor(smallest / chunk_length))
+        highest[i] = np.int64(np.floor(largest / chunk_length))
+        widest = max(widest, highest[i] - lowest[i])
+    return finite, widest
+
+
+@numba.njit(cache=True, fastmath=False)
+def _hermite_kernel(flat, buffer, first_chunk, chunk_length, grid_spacing, points_per_chunk, out):
+    """:meth:`RoadProfile.elevation_numpy`'s interpolation per position, the same operations in the same order.
+
+    ``buffer`` (N, 4, 2 (K + 1)) holds each vehicle's two-chunk window of z_L, z_R, dz_L/ds, dz_R/ds on the
+    grid; ``out`` (4, N, P) receives the same four at the positions ``flat`` (N, P).
+    """
+    h = grid_spacing
+    last_cell = 2 * points_per_chunk - 1
+    for i in range(flat.shape[0]):
+        window_start = first_chunk[i] * chunk_length
+        for j in range(flat.shape[1]):
+            offset = (flat[i, j] - window_start) / grid_spacing
+            cell = min(max(np.int64(np.floor(offset)), 0), last_cell)
+            t = offset - cell
+            slot = cell // points_per_chunk
+            lower = slot * (points_per_chunk + 1) + cell - slot * points_per_chunk
+            upper = lower + 1
+            one_minus_t = 1 - t
+            square = t * t
+            # cubic Hermite on (z, dz/ds) at the cell ends, value and derivative
+            value_lower = (1 + 2 * t) * (one_minus_t * one_minus_t)
+            value_upper = square * (3 - 2 * t)
+            slope_lower = t * (one_minus_t * one_minus_t)
+            slope_upper = square * (t - 1)
+            derivative_lower = 3 * square - 4 * t + 1
+            derivative_upper = 3 * square - 2 * t
+            difference_scale = 6 * t * (t - 1)
+            for side in range(2):
+                z_lower, z_upper = buffer[i, side, lower], buffer[i, side, upper]
+                dz_lower, dz_upper = buffer[i, side + 2, lower], buffer[i, side + 2, upper]
+                out[side, i, j] = (value_lower * z_lower + value_upper * z_upper
+                                   + h * (slope_lower * dz_lower + slope_upper * dz_upper))
+                out[side + 2, i, j] = (difference_scale * (z_lower - z_upper) / h
+                                       + derivative_lower * dz_lower + derivative_upper * dz_upper)
 
 
 def _require(condition: bool, name: str, got: object, accepted: str) -> None:
