@@ -46,7 +46,7 @@ from kinetosis.envs.vehicles.driver import Driver, DriverParams
 from kinetosis.envs.vehicles.powertrain import STATE_INDEX as POWERTRAIN_STATE
 from kinetosis.envs.vehicles.powertrain import Powertrain, load_powertrain_params
 from kinetosis.envs.vehicles.protocol import ChassisInputs, ChassisOutputs, VehicleModel
-from kinetosis.envs.world.aero import aero_loads, interpolate_coefficients, load_aero
+from kinetosis.envs.world.aero import compiled_table, load_aero, relative_wind_loads_from_table
 from kinetosis.envs.world.bridge import DeckMotionGenerator, load_bridge
 from kinetosis.envs.world.road import RoadProfile, load_road_surfaces
 from kinetosis.envs.world.route import Route, RouteConfig, load_route
@@ -249,6 +249,7 @@ class DriveSimulation:
             raise ValueError(f"powertrain {config.powertrain} has {self.powertrain.n_axles} axles, "
                              f"vehicle {config.vehicle} {self.vehicle.n_axles}")
         self.aero = load_aero(config.aero)
+        self._aero_table = compiled_table(self.aero)
         storm = load_storm(config.storm)
         self.storm = storm
         wheelbase = float(self.vehicle.axle_x[0] - self.vehicle.axle_x[-1])
@@ -522,8 +523,7 @@ class DriveSimulation:
             heading = path.heading + self.frame[:, 2:3]
             sample = self.wind.sample(heading, speed, k, lateral_velocity=state[:, self.speed_column + 1:
                                                                                self.speed_column + 2])
-            coefficients = interpolate_coefficients(self.aero, sample.yaw_angle)
-            aero = self._aero_loads(coefficients, sample.relative_speed, speed)
+            aero = self._aero_loads(sample.yaw_angle, sample.relative_speed, speed)
             wind_speed, wind_angle = sample.wind_speed[:, -1], sample.wind_angle[:, -1]
         self.wind_observation = (wind_speed, wind_angle)
         inputs = ChassisInputs(
@@ -603,10 +603,11 @@ class DriveSimulation:
         # deck sway: its lateral velocity, in the vehicle frame (route-normal ≈ vehicle y), at the axles' mean
         return z.reshape(n, k, -1), zdot.reshape(n, k, -1), lateral_v.mean(axis=-1)
 
-    def _aero_loads(self, coefficients, relative_speed, speed) -> np.ndarray:
+    def _aero_loads(self, yaw_angle, relative_speed, speed) -> np.ndarray:
         vehicle = self.vehicle
-        geometry = vehicle.aero_geometry
-        loads = aero_loads(coefficients, relative_speed, self.storm.wind.air_density, *geometry)
+        # interpolate_coefficients then aero_loads, fused (envs/world/aero.py; the same bits)
+        loads = relative_wind_loads_from_table(*self._aero_table, yaw_angle, relative_speed,
+                                               self.storm.wind.air_density, *vehicle.aero_geometry)
         # the chassis applies still-air drag itself: pass only the wind's load beyond it (protocol.ChassisInputs)
         drag_area = vehicle.resistance_parameters[0]
         loads[..., 0] = -loads[..., 0] + drag_area * speed[:, None] ** 2

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import os
 
+import numba
 import numpy as np
 from kinetosis.envs.config import FrozenModel, load_yaml, resolve_config, tagged
 from pydantic import model_validator
@@ -168,3 +169,96 @@ def aero_loads(
         ],
         axis=-1,
     )
+
+
+def relative_wind_loads(
+    coefficients: AeroCoefficients,
+    yaw_angle: np.ndarray,
+    relative_speed: np.ndarray,
+    air_density: float,
+    frontal_area: float,
+    wheelbase: float,
+    cog_to_front_axle: float,
+    cog_height: float,
+    cog_above_roll_axis: float,
+) -> np.ndarray:
+    """:func:`interpolate_coefficients` then :func:`aero_loads` in one compiled pass, the same bits; shape (..., 6).
+
+    Parameters are those of the two functions (``yaw_angle`` β_w [rad] and ``relative_speed`` V_rel [m/s] of
+    one shape); the step calls this with the table arrays cached (:func:`compiled_table`).
+    """
+    grid, table = compiled_table(coefficients)
+    return relative_wind_loads_from_table(grid, table, yaw_angle, relative_speed, air_density, frontal_area,
+                                          wheelbase, cog_to_front_axle, cog_height, cog_above_roll_axis)
+
+
+def compiled_table(coefficients: AeroCoefficients) -> tuple[np.ndarray, np.ndarray]:
+    """The yaw grid [deg], shape (n_points,), and the coefficient table, (n_points, 6), as contiguous arrays."""
+    return (np.ascontiguousarray(coefficients.yaw_angle_deg, dtype=float),
+            np.ascontiguousarray(coefficients.table, dtype=float))
+
+
+def relative_wind_loads_from_table(grid, table, yaw_angle, relative_speed, air_density, frontal_area, wheelbase,
+                                   cog_to_front_axle, cog_height, cog_above_roll_axis) -> np.ndarray:
+    """:func:`relative_wind_loads` on the arrays of :func:`compiled_table` (checks the geometry like aero_loads)."""
+    for name, value in (("air_density", air_density), ("frontal_area", frontal_area), ("wheelbase", wheelbase),
+                        ("cog_height", cog_height)):
+        if not value > 0:
+            raise ValueError(f"{name} must be > 0, got {value}")
+    yaw_angle = np.asarray(yaw_angle, dtype=float)
+    relative_speed = np.asarray(relative_speed, dtype=float)
+    if yaw_angle.shape != relative_speed.shape:
+        raise ValueError(f"yaw_angle {yaw_angle.shape} and relative_speed {relative_speed.shape} must have one shape")
+    loads = np.empty(yaw_angle.shape + (len(LOADS),))
+    _loads_kernel(grid, table, yaw_angle.reshape(-1), relative_speed.reshape(-1), float(air_density),
+                  float(frontal_area), float(wheelbase), float(cog_to_front_axle), float(cog_height),
+                  float(cog_above_roll_axis), loads.reshape(-1, len(LOADS)))
+    return loads
+
+
+@numba.njit(cache=True, fastmath=False)
+def _loads_kernel(grid, table, yaw_angle, relative_speed, air_density, frontal_area, wheelbase, cog_to_front_axle,
+                  cog_height, cog_above_roll_axis, out):
+    """Per sample: interpolate_coefficients' folding and table lookup, then aero_loads' eq. 64-69, same order."""
+    last = grid.shape[0] - 1
+    offset = (cog_to_front_axle - 0.5 * wheelbase) / wheelbase
+    roll_arm = (cog_height - cog_above_roll_axis) / wheelbase
+    pitch_arm = cog_height / wheelbase
+    half_density = 0.5 * air_density
+    c = np.empty(6)
+    for p in range(yaw_angle.shape[0]):
+        yaw_deg = np.rad2deg(yaw_angle[p])
+        # np.mod(180 − β, 360): fmod, moved to the divisor's sign, as numpy's npy_divmod
+        remainder = np.fmod(180.0 - yaw_deg, 360.0)
+        if remainder != 0.0:
+            if remainder < 0.0:
+                remainder += 360.0
+        else:
+            remainder = 0.0
+        wrapped = 180.0 - remainder  # (−180, 180]
+        magnitude = abs(wrapped)
+        from_behind = magnitude > 90.0
+        folded = 180.0 - magnitude if from_behind else magnitude
+        upper = 0  # np.searchsorted(grid, folded, side="right"), clipped to [1, last]
+        while upper <= last and grid[upper] <= folded:
+            upper += 1
+        upper = min(max(upper, 1), last)
+        weight = (folded - grid[upper - 1]) / (grid[upper] - grid[upper - 1])
+        for index in range(6):
+            value = (1.0 - weight) * table[upper - 1, index] + weight * table[upper, index]
+            odd_in_yaw = index == 1 or index == 3 or index == 5  # C_s, C_R, C_Y
+            odd_fore_aft = index == 0 or index == 4 or index == 5  # C_d, C_P, C_Y
+            if odd_in_yaw and wrapped < 0.0:
+                value = -value
+            if odd_fore_aft and from_behind:
+                value = -value
+            c[index] = value
+        speed = relative_speed[p]
+        force_scale = half_density * (speed * speed) * frontal_area  # q A
+        moment_scale = force_scale * wheelbase  # q A L
+        out[p, 0] = force_scale * c[0]  # bus report eq. 64-66: F = ½ρV²A C
+        out[p, 1] = force_scale * c[1]
+        out[p, 2] = force_scale * c[2]
+        out[p, 3] = -moment_scale * (c[3] + roll_arm * c[1])  # eq. 67
+        out[p, 4] = -moment_scale * (c[4] + offset * c[2] - pitch_arm * c[0])  # eq. 68
+        out[p, 5] = moment_scale * (c[5] - offset * c[1])  # eq. 69
