@@ -115,6 +115,40 @@ def _row(info: dict[str, Any], i: int) -> dict[str, Any]:
     return row
 
 
+def single_info(simulation: DriveSimulation, reason: np.ndarray | None, terms: dict[str, np.ndarray] | None,
+                record_signals: bool) -> dict[str, Any]:
+    """Vehicle 0's info, built directly: equal to ``_row(batch_info(...), 0)`` without the batch's copies.
+
+    Scalars are Python floats/str, per-occupant entries (M,) arrays, as in :func:`_row`.
+    """
+    frame, pt = simulation.frame, simulation.powertrain_state
+    traction, regenerated, friction = pt[0, _ENERGY_COLUMNS].tolist()
+    info: dict[str, Any] = {
+        "position": float(frame[0, 0]),
+        "speed": float(simulation.chassis_state[0, simulation.speed_column]),
+        "lateral_offset": float(frame[0, 1]),
+        "msdv": np.sqrt(simulation.msdv_meter.msdv_squared[0].sum(axis=-1)),
+        "comfort_rms": np.sqrt(simulation.comfort_meter.total_mean_square[0]),
+        "energy": {"traction": traction, "regenerated": regenerated, "friction": friction,
+                   "net": float(simulation.net_energy()[0])},
+        "termination_reason": TERMINATION_REASONS[0 if reason is None else int(reason[0])],
+    }
+    if simulation.sickness is not None:  # per occupant (M,), only for the meters that are on
+        if simulation.sickness.svc is not None:
+            info["svc_msi"] = simulation.sickness.svc_msi[0]
+        if simulation.sickness.salter is not None:
+            info["salter_misc"] = simulation.sickness.salter_misc[0]
+            info["salter_time_to_misc6"] = simulation.sickness.time_to_misc_threshold[0]
+    if terms is not None:
+        info["reward_terms"] = {name: float(value[0]) for name, value in terms.items()}
+    if record_signals and simulation.last_occupant_table is not None:
+        info["occupant_signals"] = simulation.last_occupant_table[0].copy()
+    return info
+
+
+_ENERGY_COLUMNS = [POWERTRAIN_STATE[name] for name in ("traction_energy", "regen_battery_energy", "friction_energy")]
+
+
 class DriveEpisode:
     """One environment's episode logic on a batch of one (the body of ``BusBridgeEnv`` and ``CarRouteEnv``).
 
@@ -141,7 +175,7 @@ class DriveEpisode:
         if seed is not None:
             self._root = np.random.SeedSequence(seed)
         observation = self.simulation.reset(np.ones(1, dtype=bool), self._root.spawn(1))
-        return observation[0], _row(batch_info(self.simulation, None, None, False), 0)
+        return observation[0], single_info(self.simulation, None, None, False)
 
     def step(self, action) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """One policy step of the single vehicle."""
@@ -151,7 +185,7 @@ class DriveEpisode:
                              f"{self.config.action_mode!r} ({', '.join(ACTION_NAMES[self.config.action_mode])}), "
                              f"got {action.shape}")
         result = self.simulation.step(action[None, :])
-        info = _row(batch_info(self.simulation, result.reason, result.reward_terms, self.record_signals), 0)
+        info = single_info(self.simulation, result.reason, result.reward_terms, self.record_signals)
         return (result.observation[0], float(result.reward[0]), bool(result.terminated[0]),
                 bool(result.truncated[0]), info)
 
