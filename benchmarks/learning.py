@@ -13,6 +13,11 @@ Usage::
 
     .venv/bin/python benchmarks/learning.py                         # full budgets (up to ~60 min per target)
     .venv/bin/python benchmarks/learning.py --timesteps 2048 --episodes 2 --max-seconds 30   # tiny check
+    .venv/bin/python benchmarks/learning.py --targets car --evaluate runs/benchmark/sac_carroute-seed0
+
+``--budget-minutes`` (default 60) stops training when its wall-clock time is spent (the run keeps its final
+model); ``--evaluate RUN`` skips training and evaluates a run folder (its final model, or the latest
+checkpoint of an unfinished run).
 
 It prints one table row per target with the seeds used, the measured numbers and whether the target is met.
 """
@@ -31,6 +36,22 @@ from kinetosis.envs.drive import load_scenario
 from kinetosis.envs.drive_env import build_scenario
 from kinetosis.training.evaluate import load_run_policy
 from kinetosis.training.train import train
+from stable_baselines3.common.callbacks import BaseCallback
+
+
+class WallClockBudget(BaseCallback):
+    """Stop training once ``seconds`` of wall-clock time have passed (the issue's 60-minute budget)."""
+
+    def __init__(self, seconds: float) -> None:
+        super().__init__()
+        self.seconds = seconds
+        self.deadline = time.perf_counter() + seconds
+
+    def _on_training_start(self) -> None:
+        self.deadline = time.perf_counter() + self.seconds
+
+    def _on_step(self) -> bool:
+        return time.perf_counter() < self.deadline
 
 
 def _scenario(name: str, max_seconds: float | None):
@@ -38,7 +59,10 @@ def _scenario(name: str, max_seconds: float | None):
     return build_scenario(base, base, max_episode_seconds=max_seconds) if max_seconds else base
 
 
-def _train(config_name: str, out: Path, timesteps: int | None, seed: int, max_seconds: float | None) -> tuple:
+def _train(config_name: str, out: Path, timesteps: int | None, seed: int, max_seconds: float | None,
+           budget_minutes: float, evaluate: Path | None) -> tuple:
+    if evaluate is not None:
+        return evaluate, float("nan")
     config = load_agent_config(config_name)
     updates = {"seed": seed, **({"n_timesteps": timesteps} if timesteps else {})}
     if max_seconds:
@@ -46,13 +70,14 @@ def _train(config_name: str, out: Path, timesteps: int | None, seed: int, max_se
     config = config.model_copy(update=updates)
     run_dir = out / f"{config_name}-seed{seed}"
     started = time.perf_counter()
-    train(config, run_dir, progress_bar=False)
+    train(config, run_dir, progress_bar=False, callbacks=[WallClockBudget(60.0 * budget_minutes)])
     return run_dir, time.perf_counter() - started
 
 
-def bus_target(out: Path, timesteps: int | None, episodes: int, seed: int, max_seconds: float | None) -> list[str]:
+def bus_target(out: Path, timesteps: int | None, episodes: int, seed: int, max_seconds: float | None,
+               budget_minutes: float, evaluate: Path | None) -> list[str]:
     """Return vs the best constant speed (1-year storm) and failures in the 2-year storm."""
-    run_dir, seconds = _train("ppo_busbridge", out, timesteps, seed, max_seconds)
+    run_dir, seconds = _train("ppo_busbridge", out, timesteps, seed, max_seconds, budget_minutes, evaluate)
     one_year = _scenario("busbridge_1yr_speed", max_seconds)
     eval_seeds = list(range(1000, 1000 + episodes))
     policy = load_run_policy(run_dir, one_year)
@@ -70,9 +95,10 @@ def bus_target(out: Path, timesteps: int | None, episodes: int, seed: int, max_s
             f"(target 0) | {'met' if failures == 0 else 'not met'}"]
 
 
-def car_target(out: Path, timesteps: int | None, episodes: int, seed: int, max_seconds: float | None) -> list[str]:
+def car_target(out: Path, timesteps: int | None, episodes: int, seed: int, max_seconds: float | None,
+               budget_minutes: float, evaluate: Path | None) -> list[str]:
     """Seat MSDV, travel time and regenerated energy against the speed-limit and regen-first drivers."""
-    run_dir, seconds = _train("sac_carroute", out, timesteps, seed, max_seconds)
+    run_dir, seconds = _train("sac_carroute", out, timesteps, seed, max_seconds, budget_minutes, evaluate)
     rows = []
     eval_seeds = list(range(1000, 1000 + episodes))
     for name in ("carroute_salter", "carroute_curvy"):
@@ -100,12 +126,17 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0, help="training seed")
     parser.add_argument("--max-seconds", type=float, help="cap episodes (tiny check only)")
     parser.add_argument("--targets", nargs="+", choices=("bus", "car"), default=("bus", "car"))
+    parser.add_argument("--budget-minutes", type=float, default=60.0, help="wall-clock training budget per target")
+    parser.add_argument("--evaluate", type=Path, help="evaluate this run folder instead of training (one target)")
     args = parser.parse_args()
+    if args.evaluate is not None and len(args.targets) != 1:
+        parser.error("--evaluate takes one target (--targets bus or --targets car)")
     rows = []
+    options = (args.out, args.timesteps, args.episodes, args.seed, args.max_seconds, args.budget_minutes, args.evaluate)
     if "bus" in args.targets:
-        rows += bus_target(args.out, args.timesteps, args.episodes, args.seed, args.max_seconds)
+        rows += bus_target(*options)
     if "car" in args.targets:
-        rows += car_target(args.out, args.timesteps, args.episodes, args.seed, args.max_seconds)
+        rows += car_target(*options)
     print("target | seeds | training time | measured | result")
     print("\n".join(rows))
 
