@@ -34,6 +34,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
+import numba
 import numpy as np
 from kinetosis.envs.comfort.meters import ComfortMeter, MSDVMeter
 from kinetosis.envs.comfort.metrics import resolve_preset
@@ -250,6 +251,7 @@ class DriveSimulation:
                              f"vehicle {config.vehicle} {self.vehicle.n_axles}")
         self.aero = load_aero(config.aero)
         self._aero_table = compiled_table(self.aero)
+        self._half_track = np.ascontiguousarray(0.5 * self.vehicle.track_width, dtype=float)  # (n_axles,) [m]
         storm = load_storm(config.storm)
         self.storm = storm
         wheelbase = float(self.vehicle.axle_x[0] - self.vehicle.axle_x[-1])
@@ -278,6 +280,7 @@ class DriveSimulation:
             self._bridge_span = span
             self._bridge = load_bridge(span.name)
         self.total_seconds_cap = config.max_episode_seconds
+        self._substep_times = self.dt * np.arange(1, self.n_substeps + 1)  # sample times within a policy step [s]
         surfaces = load_road_surfaces()
         reference = surfaces.reference_psd("A")
         self._roughness_levels = np.array([math.log(surfaces.reference_psd(name) / reference, 4)
@@ -431,17 +434,20 @@ class DriveSimulation:
             terms["salter_misc"] = aggregate_occupants(sickness.salter_misc, config.reward.occupant_rule)
         reason = self._termination(result, terms)
         blowup = reason == TERMINATION_REASONS.index("physics_blowup")
-        for value in terms.values():  # a diverged vehicle's terms mean nothing; its penalty is the terminal term
-            value[blowup] = 0.0
-        self.frame[blowup] = frame_before[blowup]
-        if self.sickness is not None and blowup.any():
-            self.sickness.reset(blowup)
+        any_blowup = bool(blowup.any())
+        if any_blowup:
+            for value in terms.values():  # a diverged vehicle's terms mean nothing; its penalty is the terminal term
+                value[blowup] = 0.0
+            self.frame[blowup] = frame_before[blowup]
+            if self.sickness is not None:
+                self.sickness.reset(blowup)
         terms["terminal"] = _FAILURES[reason].astype(np.float64)
         reward, terms = compute_reward(terms, config.reward)
         terminated = reason > 0
         truncated = ~terminated & (self.time >= self.total_seconds_cap - 1e-9)
         observation = self.observation()
-        observation[blowup] = 0.0  # its meters hold non-finite values until the reset
+        if any_blowup:
+            observation[blowup] = 0.0  # its meters hold non-finite values until the reset
         return StepResult(observation, reward, terminated, truncated, reason, terms)
 
     def baseline_action(self) -> np.ndarray:
@@ -504,17 +510,15 @@ class DriveSimulation:
         axle_force = pt.axle_force_x
 
         # ---- predicted path over the substeps
-        times = dt * np.arange(1, k + 1)
-        s_path = self.frame[:, :1] + speed[:, None] * times  # (N, k)
+        s_path = self.frame[:, :1] + speed[:, None] * self._substep_times  # (N, k)
         axle_s = s_path[:, :, None] + vehicle.axle_x  # (N, k, n_axles)
         elevation = self.road.elevation(axle_s)
         wheels = self._wheel_inputs(elevation, speed)
         road_z, road_zdot = wheels
-        ground_vy = np.zeros((n, k))
         if self.deck is not None:
-            deck_z, deck_zdot, ground_vy = self._deck_inputs(axle_s, speed)
-            road_z = road_z + deck_z
-            road_zdot = road_zdot + deck_zdot
+            ground_vy = self._add_deck_inputs(axle_s, speed, road_z, road_zdot)
+        else:
+            ground_vy = np.zeros((n, k))
         aero = np.zeros((n, k, 6))
         wind_speed = np.zeros(n)
         wind_angle = np.zeros(n)
@@ -543,7 +547,11 @@ class DriveSimulation:
         s_rate = (v_x * np.cos(e_psi0)[:, None] - v_y * np.sin(e_psi0)[:, None]) / factor
         e_psi = e_psi0[:, None] + dt * np.cumsum(yaw_rate - path.curvature * s_rate, axis=1)
         e_y = e_y0[:, None] + dt * np.cumsum(v_x * np.sin(e_psi) + v_y * np.cos(e_psi), axis=1)
-        self.frame = np.stack([s0 + dt * s_rate.sum(axis=1), e_y[:, -1], e_psi[:, -1]], axis=1)
+        frame = np.empty((n, 3))
+        frame[:, 0] = s0 + dt * s_rate.sum(axis=1)
+        frame[:, 1] = e_y[:, -1]
+        frame[:, 2] = e_psi[:, -1]
+        self.frame = frame
         self.last_accel = outputs.accel_cog[:, -1, :2].copy()
 
         # ---- occupants and meters: one compiled pass over every sample (envs/fused.py); the per-sample table
@@ -569,39 +577,45 @@ class DriveSimulation:
                 + weight * grade / np.sqrt(1.0 + grade**2))
 
     def _driven_axle_load(self) -> np.ndarray:
-        shares = np.asarray(self.powertrain.params.drive.axle_share)
+        """Vertical load on the driven axles [N], (N,): the last sample's wheel loads (static before the first)."""
+        static, driven = self._static_loads_and_driven_axles
         outputs = self.last_outputs
         if outputs is None:
-            static = getattr(self.vehicle, "static_wheel_loads", None)
-            loads = np.broadcast_to(static, (self.n, self.vehicle.n_wheels))
+            loads = static
         else:  # a vehicle restarted after a blow-up has no finite last loads: take the static ones
-            static = np.broadcast_to(getattr(self.vehicle, "static_wheel_loads", 0.0), (self.n, self.vehicle.n_wheels))
             loads = outputs.wheel_loads[:, -1]
             loads = np.where(np.isfinite(loads), loads, static)
         per_axle = loads.reshape(self.n, self.vehicle.n_axles, -1).sum(axis=2)
-        return (per_axle * (shares > 0)).sum(axis=1)
+        return (per_axle * driven).sum(axis=1)
+
+    @functools.cached_property
+    def _static_loads_and_driven_axles(self) -> tuple[np.ndarray, np.ndarray]:
+        """The static wheel loads broadcast to (N, n_wheels) [N] and the (n_axles,) mask of driven axles."""
+        static = np.broadcast_to(getattr(self.vehicle, "static_wheel_loads", 0.0), (self.n, self.vehicle.n_wheels))
+        return static, np.asarray(self.powertrain.params.drive.axle_share) > 0
 
     def _wheel_inputs(self, elevation, speed) -> tuple[np.ndarray, np.ndarray]:
         """Road z and ż under each wheel (N, k, n_wheels) in wheel order FL, FR, RL, RR."""
-        z = np.stack([elevation.z_left, elevation.z_right], axis=-1)  # (N, k, n_axles, 2)
-        slope = np.stack([elevation.slope_left, elevation.slope_right], axis=-1)
-        n, k = speed.shape[0], z.shape[1]
-        return z.reshape(n, k, -1), (speed[:, None, None, None] * slope).reshape(n, k, -1)
+        n, k = speed.shape[0], elevation.z_left.shape[1]
+        z = np.empty(elevation.z_left.shape + (2,))  # (N, k, n_axles, 2): left, right
+        z[..., 0] = elevation.z_left
+        z[..., 1] = elevation.z_right
+        zdot = np.empty_like(z)
+        np.multiply(speed[:, None, None], elevation.slope_left, out=zdot[..., 0])
+        np.multiply(speed[:, None, None], elevation.slope_right, out=zdot[..., 1])
+        return z.reshape(n, k, -1), zdot.reshape(n, k, -1)
 
-    def _deck_inputs(self, axle_s, speed):
+    def _add_deck_inputs(self, axle_s, speed, road_z, road_zdot) -> np.ndarray:
+        """Add the deck's heave and roll under each wheel to ``road_z``, ``road_zdot`` (N, k, n_wheels) in place.
+
+        Returns the deck's sway velocity in the vehicle frame (route-normal ≈ vehicle y) at the axles' mean, (N, k).
+        """
         span = self._bridge_span
         position = axle_s - span.start
         on = (position >= 0) & (position <= span.length)
         deck = self.deck.step(np.where(on, position, -1.0), along_deck_speed=speed)
-        half_track = 0.5 * self.vehicle.track_width  # (n_axles,)
-        lateral, vertical, roll = (deck.displacement[..., i] for i in range(3))
-        lateral_v, vertical_v, roll_v = (deck.velocity[..., i] for i in range(3))
-        side = np.array([1.0, -1.0])  # left wheel rises with positive roll
-        z = vertical[..., None] + roll[..., None] * half_track[:, None] * side
-        zdot = vertical_v[..., None] + roll_v[..., None] * half_track[:, None] * side
-        n, k = speed.shape[0], axle_s.shape[1]
-        # deck sway: its lateral velocity, in the vehicle frame (route-normal ≈ vehicle y), at the axles' mean
-        return z.reshape(n, k, -1), zdot.reshape(n, k, -1), lateral_v.mean(axis=-1)
+        _add_deck_heave_and_roll(deck.displacement, deck.velocity, self._half_track, road_z, road_zdot)
+        return deck.velocity[..., 0].mean(axis=-1)
 
     def _aero_loads(self, yaw_angle, relative_speed, speed) -> np.ndarray:
         vehicle = self.vehicle
@@ -642,7 +656,9 @@ class DriveSimulation:
         config = self.config.termination
         outputs = result["outputs"]
         reason = np.zeros(self.n, dtype=np.int64)
-        finite_terms = np.all(np.isfinite(np.stack(list(terms.values()), axis=1)), axis=1)
+        finite_terms = np.ones(self.n, dtype=bool)
+        for value in terms.values():
+            finite_terms &= np.isfinite(value)
         # |x| > bound is False for NaN, so non-finite states are caught by the isfinite test
         blowup = (~np.all(np.isfinite(self.chassis_state), axis=1) | ~finite_terms
                   | np.any(np.abs(self.chassis_state) > config.max_abs_state, axis=1)
@@ -739,6 +755,26 @@ class DriveSimulation:
         slices = observation_slices(layout)
         return (tuple((field.name, slices[field.name], field.width) for field in layout),
                 np.concatenate([np.full(field.width, field.scale) for field in layout]))
+
+
+@numba.njit(cache=True, fastmath=False)
+def _add_deck_heave_and_roll(displacement, velocity, half_track, road_z, road_zdot):
+    """Deck heave plus roll times ± half the track under each wheel, added to the road input in place.
+
+    ``displacement`` and ``velocity`` (N, k, n_axles, 3: lateral, vertical, roll); ``road_z`` and ``road_zdot``
+    (N, k, 2 n_axles) in wheel order left, right per axle. The left wheel rises with positive roll:
+    z = z_road + (z_deck + θ_deck b/2 · (±1)), as the numpy form ``vertical + roll · half_track · side`` did.
+    """
+    for i in range(displacement.shape[0]):
+        for j in range(displacement.shape[1]):
+            for axle in range(displacement.shape[2]):
+                lift = displacement[i, j, axle, 2] * half_track[axle]
+                lift_rate = velocity[i, j, axle, 2] * half_track[axle]
+                left, right = 2 * axle, 2 * axle + 1
+                road_z[i, j, left] = road_z[i, j, left] + (displacement[i, j, axle, 1] + lift)
+                road_z[i, j, right] = road_z[i, j, right] + (displacement[i, j, axle, 1] - lift)
+                road_zdot[i, j, left] = road_zdot[i, j, left] + (velocity[i, j, axle, 1] + lift_rate)
+                road_zdot[i, j, right] = road_zdot[i, j, right] + (velocity[i, j, axle, 1] - lift_rate)
 
 
 @dataclass(frozen=True)
