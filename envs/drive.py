@@ -653,26 +653,22 @@ class DriveSimulation:
         return np.moveaxis(table, 1, -1)
 
     def _termination(self, result, terms: dict[str, np.ndarray]) -> np.ndarray:
+        """The termination reason of every vehicle, (N,) indices into :data:`TERMINATION_REASONS`.
+
+        One compiled pass (:func:`termination_reasons`); a blown-up vehicle's physics restarts here.
+        """
         config = self.config.termination
         outputs = result["outputs"]
-        reason = np.zeros(self.n, dtype=np.int64)
         finite_terms = np.ones(self.n, dtype=bool)
         for value in terms.values():
             finite_terms &= np.isfinite(value)
-        # |x| > bound is False for NaN, so non-finite states are caught by the isfinite test
-        blowup = (~np.all(np.isfinite(self.chassis_state), axis=1) | ~finite_terms
-                  | np.any(np.abs(self.chassis_state) > config.max_abs_state, axis=1)
-                  | (np.abs(self.chassis_state[:, self.speed_column]) > config.max_speed))
-        reason[self.frame[:, 0] >= self.route.length - 1e-6] = TERMINATION_REASONS.index("route_end")
-        reason[np.abs(self.frame[:, 1]) > config.lane_margin] = TERMINATION_REASONS.index("lane_departure")
-        # lift-off: a wheel without vertical load over the whole policy step; a momentary hop (the wheel mode's
-        # half period is ≈ 50 ms) on a rough road is no failure
-        lifted = np.any(np.all(outputs.wheel_loads <= 0.0, axis=1), axis=1)
-        reason[lifted] = TERMINATION_REASONS.index("wheel_lift_off")
-        reason[np.any(np.abs(outputs.roll) > config.rollover_roll, axis=1)] = TERMINATION_REASONS.index("rollover")
-        reason[blowup] = TERMINATION_REASONS.index("physics_blowup")
-        if blowup.any():  # the episode ends here; restart the vehicle's physics so further steps stay defined
-            self._restart_physics(blowup)
+        reason = np.empty(self.n, dtype=np.int64)
+        any_blowup = termination_reasons(self.chassis_state, self.speed_column, finite_terms, self.frame,
+                                         outputs.wheel_loads, outputs.roll, self.route.length - 1e-6,
+                                         config.lane_margin, config.rollover_roll, config.max_abs_state,
+                                         config.max_speed, reason)
+        if any_blowup:  # the episode ends here; restart the vehicle's physics so further steps stay defined
+            self._restart_physics(reason == _PHYSICS_BLOWUP)
         return reason
 
     def _restart_physics(self, mask: np.ndarray) -> None:
@@ -755,6 +751,53 @@ class DriveSimulation:
         slices = observation_slices(layout)
         return (tuple((field.name, slices[field.name], field.width) for field in layout),
                 np.concatenate([np.full(field.width, field.scale) for field in layout]))
+
+
+_ROUTE_END, _LANE_DEPARTURE, _WHEEL_LIFT_OFF, _ROLLOVER, _PHYSICS_BLOWUP = range(1, len(TERMINATION_REASONS))
+
+
+@numba.njit(cache=True)
+def termination_reasons(chassis_state, speed_column, finite_terms, frame, wheel_loads, roll, route_end, lane_margin,
+                        rollover_roll, max_abs_state, max_speed, reason):
+    """Each vehicle's termination reason into ``reason`` (N,); returns whether any vehicle blew up.
+
+    The last matching reason wins, in the order route end (s >= ``route_end`` [m]), lane departure
+    (|e_y| > ``lane_margin`` [m]), wheel lift-off (a wheel with load <= 0 over every sample of the step: a momentary
+    hop, the wheel mode's half period ≈ 50 ms, on a rough road is no failure), rollover (|roll| > ``rollover_roll``
+    [rad] at any sample) and physics blow-up (a non-finite state or reward term, |state| > ``max_abs_state``,
+    |v_x| > ``max_speed`` [m/s]). ``chassis_state`` (N, S), ``frame`` (N, 3: s, e_y, e_ψ), ``wheel_loads``
+    (N, k, n_wheels) [N], ``roll`` (N, k) [rad].
+    """
+    any_blowup = False
+    for i in range(chassis_state.shape[0]):
+        blowup = not finite_terms[i] or abs(chassis_state[i, speed_column]) > max_speed
+        for column in range(chassis_state.shape[1]):
+            value = chassis_state[i, column]
+            # |x| > bound is False for NaN, so non-finite states are caught by the isfinite test
+            blowup = blowup or not np.isfinite(value) or abs(value) > max_abs_state
+        rolled = False
+        for j in range(roll.shape[1]):
+            rolled = rolled or abs(roll[i, j]) > rollover_roll
+        lifted = False
+        for wheel in range(wheel_loads.shape[2]):
+            unloaded = True
+            for j in range(wheel_loads.shape[1]):
+                unloaded = unloaded and wheel_loads[i, j, wheel] <= 0.0
+            lifted = lifted or unloaded
+        code = 0
+        if frame[i, 0] >= route_end:
+            code = _ROUTE_END
+        if abs(frame[i, 1]) > lane_margin:
+            code = _LANE_DEPARTURE
+        if lifted:
+            code = _WHEEL_LIFT_OFF
+        if rolled:
+            code = _ROLLOVER
+        if blowup:
+            code = _PHYSICS_BLOWUP
+        reason[i] = code
+        any_blowup = any_blowup or blowup
+    return any_blowup
 
 
 @numba.njit(cache=True, fastmath=False)
