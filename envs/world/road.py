@@ -332,15 +332,16 @@ class RoadProfile:
         window of every vehicle, then the Hermite evaluation); :meth:`elevation_numpy` is their reference.
         """
         s = np.asarray(s, dtype=float)
-        _require(s.ndim >= 1 and s.shape[0] == self.n_vehicles, "s", f"shape {s.shape}",
-                 f"leading axis {self.n_vehicles}")
+        if s.ndim < 1 or s.shape[0] != self.n_vehicles:
+            _require(False, "s", f"shape {s.shape}", f"leading axis {self.n_vehicles}")
         flat = s.reshape(self.n_vehicles, -1)
         lowest = np.empty(self.n_vehicles, dtype=np.int64)
         highest = np.empty(self.n_vehicles, dtype=np.int64)
         finite, spread = _chunk_window(flat, self.chunk_length, lowest, highest)
         _require(finite, "s", "non-finite values", "finite arc lengths [m]")
-        _require(spread <= 1, "s", f"a vehicle's positions spanning {np.ptp(flat, axis=1).max():.1f} m",
-                 f"positions of one vehicle within chunk_length = {self.chunk_length} m")
+        if spread > 1:  # the message's figures only on failure: formatting them costs more than the query
+            _require(False, "s", f"a vehicle's positions spanning {np.ptp(flat, axis=1).max():.1f} m",
+                     f"positions of one vehicle within chunk_length = {self.chunk_length} m")
         self._cover(lowest, highest)
         values = np.empty((4,) + s.shape)
         _hermite_kernel(flat, self._buffer, self._first_chunk, self.chunk_length, self.grid_spacing,
