@@ -16,6 +16,11 @@ per-occupant table, ``MSDVMeter.update`` and ``ComfortMeter.update``) on the sam
 the largest N; the ratio is what the chain gains, and the stage's share of the step what is left for it to gain.
 The load average is printed first, since the machine may be shared.
 
+A third table times the compiled excitation queries of the step against their numpy references on the positions
+of a live simulation: the route lookup of the preview and of the predicted path (``Route.query`` against
+``Route.query_numpy``), the road under the axles (``RoadProfile.elevation`` against ``elevation_numpy``) and the
+wind loads (``relative_wind_loads_from_table`` against ``interpolate_coefficients`` + ``aero_loads``).
+
 ``--reward-sums`` instead drives one episode of each env with the speed-limit driver (seed 0) and prints each
 reward term's episode sum, raw and weighted: the measurement behind the default weights.
 
@@ -39,6 +44,7 @@ import numpy as np  # noqa: E402
 from kinetosis.envs.comfort.meters import ComfortMeter, MSDVMeter  # noqa: E402
 from kinetosis.envs.drive import ACTION_NAMES, DriveSimulation  # noqa: E402
 from kinetosis.envs.occupants.points import occupant_motion  # noqa: E402
+from kinetosis.envs.world.aero import aero_loads, interpolate_coefficients, relative_wind_loads_from_table  # noqa: E402
 
 ENV_IDS = ("kinetosis/BusBridge-v0", "kinetosis/CarRoute-v0")
 SINGLE_TARGET = 2_000.0  # steps/s
@@ -118,6 +124,35 @@ def _meter_stage(env_id: str, n_envs: int, repeats: int) -> tuple[float, float, 
     return 1e6 * chain, 1e6 * numpy_path, 1e6 * step
 
 
+def _query_stages(env_id: str, n_envs: int, repeats: int) -> list[tuple[str, float, float]]:
+    """(stage, compiled µs, numpy µs) per call of each excitation query, on a live simulation's positions."""
+    config = gym.make(env_id).unwrapped.simulation.config
+    simulation = DriveSimulation(config, n_envs)
+    simulation.reset(np.ones(n_envs, dtype=bool), np.random.SeedSequence(0).spawn(n_envs))
+    action = np.zeros((n_envs, len(ACTION_NAMES[config.action_mode])))
+    for _ in range(5):
+        simulation.step(action)
+    route, road, vehicle = simulation.route, simulation.road, simulation.vehicle
+    speed = simulation.chassis_state[:, simulation.speed_column]
+    preview = simulation.frame[:, :1] + simulation._preview_offsets
+    path = simulation.frame[:, :1] + speed[:, None] * simulation._substep_times
+    axles = path[:, :, None] + vehicle.axle_x
+    yaw = np.random.default_rng(0).uniform(-0.5, 0.5, path.shape)
+    relative_speed = np.full(path.shape, 25.0)
+    density, geometry = simulation.storm.wind.air_density, vehicle.aero_geometry
+    cases = (
+        ("route preview (N, K)", lambda: route.query(preview), lambda: route.query_numpy(preview)),
+        ("route path (N, k)", lambda: route.query(path), lambda: route.query_numpy(path)),
+        ("road under the axles (N, k, axles)", lambda: road.elevation(axles), lambda: road.elevation_numpy(axles)),
+        ("wind loads (N, k)",
+         lambda: relative_wind_loads_from_table(*simulation._aero_table, yaw, relative_speed, density, *geometry),
+         lambda: aero_loads(interpolate_coefficients(simulation.aero, yaw), relative_speed, density, *geometry)),
+    )
+    number = max(2, 2000 // n_envs)
+    return [(name, 1e6 * _median_seconds(compiled, repeats, number), 1e6 * _median_seconds(reference, repeats, number))
+            for name, compiled, reference in cases]
+
+
 def _highway_rate(steps: int, repeats: int) -> float | None:
     try:
         import highway_env
@@ -195,6 +230,12 @@ def main() -> None:
             chain, numpy_path, step = _meter_stage(env_id, n_envs, args.repeats)
             print(f"{env_id + f' N={n_envs}':44s} {chain:9.1f} {numpy_path:9.1f} {numpy_path / chain:6.1f} "
                   f"{step:9.1f} {chain / step:6.1%}")
+    print(f"\n{'excitation queries, per call':54s} {'compiled us':>11s} {'numpy us':>9s} {'ratio':>6s}")
+    for env_id in ENV_IDS:
+        for n_envs in sorted({1, max(args.sizes)}):
+            for name, compiled, reference in _query_stages(env_id, n_envs, args.repeats):
+                label = f"{env_id.split('/')[1]} N={n_envs} {name}"
+                print(f"{label:54s} {compiled:11.1f} {reference:9.1f} {reference / compiled:6.1f}")
 
 
 if __name__ == "__main__":
