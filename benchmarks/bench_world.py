@@ -1,9 +1,10 @@
-"""World excitation cost per vehicle-step: route query and road elevation at the wheels.
+"""World excitation cost per vehicle-step: route query, road elevation at the wheels, and the full query.
 
 One vehicle-step = one 0.1-s policy step = 20 physics samples at 5 ms. Each case is a (name, setup) pair in
 :data:`CASES`; ``setup(n_vehicles)`` returns a callable that runs one policy step for the whole batch. Other
-world parts (wind, bridge deck) add their own cases to the list. Prints the median over repeats in µs per
-vehicle-step.
+world parts add their own cases to the list; "full excitation" is everything an env step asks of the world
+(route, road under four wheels, bridge-deck motion at both axles, wind along the path and the aerodynamic
+loads). Prints the median over repeats in µs per vehicle-step.
 
 Run: ``.venv/bin/python benchmarks/bench_world.py [--vehicles 256] [--steps 200] [--repeats 5]``
 """
@@ -15,8 +16,12 @@ import time
 from collections.abc import Callable
 
 import numpy as np
+from kinetosis.envs.world.aero import aero_loads, interpolate_coefficients, load_aero
+from kinetosis.envs.world.bridge import DeckMotionGenerator, load_bridge
 from kinetosis.envs.world.road import RoadProfile
 from kinetosis.envs.world.route import load_route
+from kinetosis.envs.world.storms import load_storm
+from kinetosis.envs.world.wind import WindModel
 
 PHYSICS_DT = 0.005  # s
 SAMPLES_PER_STEP = 20  # 0.1-s policy step
@@ -74,10 +79,37 @@ def route_and_road_case(n_vehicles: int) -> Callable[[], None]:
     return step
 
 
+def full_excitation_case(n_vehicles: int) -> Callable[[], None]:
+    """Route + road, plus deck motion at both axles, wind along the path and the coach's aero loads (1-year storm)."""
+    route_and_road = route_and_road_case(n_vehicles)
+    storm, bridge, coach = load_storm("1_year"), load_bridge("bjornafjorden"), load_aero("coach")
+    wind_seed, deck_seed = np.random.SeedSequence(1).spawn(2)
+    wind = WindModel(storm, n_vehicles, PHYSICS_DT, wind_seed)
+    deck = DeckMotionGenerator(bridge, storm, n_vehicles, PHYSICS_DT, deck_seed)
+    start, speed = _positions(n_vehicles)
+    heading = np.full(n_vehicles, np.pi / 2)
+    clock = {"step": 0}
+    offsets = PHYSICS_DT * np.arange(SAMPLES_PER_STEP)
+
+    def step() -> None:
+        route_and_road()
+        t = clock["step"] * SAMPLES_PER_STEP * PHYSICS_DT + offsets
+        front = start[:, None] + speed[:, None] * t[None, :]
+        motion = deck.step(front[:, :, None] - np.array([0.0, WHEELBASE]), along_deck_speed=speed)
+        sample = wind.sample(heading, speed, SAMPLES_PER_STEP, deck_lateral_velocity=motion.velocity[:, :, 0, 0])
+        aero_loads(interpolate_coefficients(coach, sample.yaw_angle), sample.relative_speed, 1.25,
+                   frontal_area=8.23, wheelbase=WHEELBASE, cog_to_front_axle=4.4103, cog_height=1.1725,
+                   cog_above_roll_axis=0.6645)
+        clock["step"] += 1
+
+    return step
+
+
 CASES: list[tuple[str, Callable[[int], Callable[[], None]]]] = [
     ("route query (front axle, 20 samples)", route_query_case),
     ("road elevation (4 wheels, 20 samples)", road_elevation_case),
     ("route + road", route_and_road_case),
+    ("full excitation (+ deck, wind, aero)", full_excitation_case),
 ]
 
 
