@@ -21,7 +21,7 @@ from collections.abc import Mapping, Sequence
 from typing import NamedTuple
 
 import numpy as np
-from kinetosis.envs.comfort.metrics import AxisFactor, resolve_preset
+from kinetosis.envs.comfort.metrics import AxisFactor, check_integration_time, check_sampling_rate, resolve_preset
 from kinetosis.envs.comfort.weighting import WeightingFilter, design_weighting
 from scipy.signal import lfilter, sosfilt
 
@@ -35,16 +35,6 @@ def _check_shape(shape) -> tuple[int, ...]:
     return tuple(int(n) for n in shape)
 
 
-def _check_fs(fs: float) -> float:
-    if not (isinstance(fs, (int, float, np.integer, np.floating)) and math.isfinite(fs) and fs > 0):
-        raise ValueError(f"fs must be a finite sampling rate > 0 Hz, got {fs!r}")
-    return float(fs)
-
-
-def _check_tau(tau: float) -> float:
-    if not (isinstance(tau, (int, float, np.integer, np.floating)) and math.isfinite(tau) and tau > 0):
-        raise ValueError(f"tau must be a finite integration time > 0 s, got {tau!r}")
-    return float(tau)
 
 
 def _check_chunk(chunk, shape: tuple[int, ...], name: str) -> np.ndarray:
@@ -120,7 +110,7 @@ class MSDVMeter:
     """
 
     def __init__(self, fs: float, shape: Sequence[int], weighting: str = "Wf") -> None:
-        self.fs = _check_fs(fs)
+        self.fs = check_sampling_rate(fs)
         self.shape = _check_shape(shape)
         self.weighting = weighting
         self._sections = design_weighting(weighting, self.fs)
@@ -196,10 +186,10 @@ class RunningRMSMeter:
     """
 
     def __init__(self, fs: float, shape: Sequence[int], weighting: str, tau: float = 1.0) -> None:
-        self.fs = _check_fs(fs)
+        self.fs = check_sampling_rate(fs)
         self.shape = _check_shape(shape)
         self.weighting = weighting
-        self.tau = _check_tau(tau)
+        self.tau = check_integration_time(tau)
         self._alpha = math.exp(-1.0 / (self.fs * self.tau))
         self._filter = WeightingFilter(weighting, self.fs, self.shape)
         self._mean_square = np.zeros(self.shape)
@@ -270,9 +260,9 @@ class ComfortMeter:
 
     def __init__(self, fs: float, shape: Sequence[int], preset: str | Mapping[str, AxisFactor] = "iso_comfort",
                  axes: Sequence[str] | None = None, tau: float = 1.0) -> None:
-        self.fs = _check_fs(fs)
+        self.fs = check_sampling_rate(fs)
         self.shape = _check_shape(shape)
-        self.tau = _check_tau(tau)
+        self.tau = check_integration_time(tau)
         factors = resolve_preset(preset)
         self.axes = tuple(factors) if axes is None else tuple(axes)
         unknown = [axis for axis in self.axes if axis not in factors]

@@ -36,13 +36,15 @@ EVDV_FACTOR = 1.4
 VOMITING_KM_MIXED_POPULATION = 1.0 / 3.0
 
 
-def _check_fs(fs: float) -> float:
+def check_sampling_rate(fs: float) -> float:
+    """``fs`` as a float, or a ValueError naming it unless it is a finite rate > 0 Hz."""
     if not (isinstance(fs, (int, float, np.integer, np.floating)) and math.isfinite(fs) and fs > 0):
         raise ValueError(f"fs must be a finite sampling rate > 0 Hz, got {fs!r}")
     return float(fs)
 
 
-def _check_tau(tau: float) -> float:
+def check_integration_time(tau: float) -> float:
+    """``tau`` as a float, or a ValueError naming it unless it is a finite time > 0 s."""
     if not (isinstance(tau, (int, float, np.integer, np.floating)) and math.isfinite(tau) and tau > 0):
         raise ValueError(f"tau must be a finite integration time > 0 s, got {tau!r}")
     return float(tau)
@@ -95,7 +97,7 @@ def running_mean_square(a_w, fs: float, tau: float = 1.0, method: str = "linear"
     axis : int
         Time axis.
     """
-    fs, tau = _check_fs(fs), _check_tau(tau)
+    fs, tau = check_sampling_rate(fs), check_integration_time(tau)
     if method not in RUNNING_RMS_METHODS:
         raise ValueError(f"method must be one of {RUNNING_RMS_METHODS}, got {method!r}")
     a = _time_last(a_w, axis, "a_w")
@@ -127,7 +129,7 @@ def mtvv(a_w, fs: float, tau: float = 1.0, method: str = "linear", axis: int = -
 
 def vdv(a_w, fs: float, axis: int = -1) -> np.ndarray:
     """Vibration dose value VDV = (Σ a_w⁴ Δt)^¼ in m/s^1.75 (ISO 2631-1 §6.3.2, eq. 8)."""
-    fs = _check_fs(fs)
+    fs = check_sampling_rate(fs)
     a = _time_last(a_w, axis, "a_w")
     return np.sum(a**4, axis=-1) ** 0.25 / fs**0.25
 
@@ -198,7 +200,7 @@ def basic_method_insufficient(
     Ratios are NaN (and flags False) for an all-zero signal. ``tau`` and ``method`` choose the running
     r.m.s. used for MTVV.
     """
-    fs = _check_fs(fs)
+    fs = check_sampling_rate(fs)
     a = _time_last(a_w, axis, "a_w")
     a_rms = rms(a)
     duration = a.shape[-1] / fs
@@ -214,7 +216,7 @@ def msdv(a_wf, fs: float, axis: int = -1) -> np.ndarray:
 
     ``a_wf`` is the Wf-weighted vertical acceleration (m/s²).
     """
-    fs = _check_fs(fs)
+    fs = check_sampling_rate(fs)
     a = _time_last(a_wf, axis, "a_wf")
     return np.sqrt(np.sum(a * a, axis=-1) / fs)
 
