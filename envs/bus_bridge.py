@@ -50,9 +50,9 @@ progress (km), time (s), msdv (ΔMSDV², m²/s³, aggregated over occupants by `
 (1 on a failure). Weights are the ``reward`` field of the scenario (``RewardWeights``); a ``reward``
 mapping overrides only the weights it names.
 
-Default weights: progress +1, time −0.02, msdv −3, comfort −0.01, lane −0.4, energy −0.2 (diesel fuel
-energy), speed_excess −10, terminal −100, occupants' worst. They make each term's episode sum about the
-progress gain for the speed-limit driver, whose measured sums (seed 0) are: progress 8.50 km, time 383 s,
+Default weights: progress +1, time −0.002, msdv −0.3, comfort −0.001, lane −0.04, energy −0.02 (diesel fuel
+energy), speed_excess −1, terminal −10, occupants' worst. They make each weighted term's episode sum about a
+tenth of the progress gain for the speed-limit driver (so that arriving beats stopping), whose measured sums (seed 0) are: progress 8.50 km, time 383 s,
 msdv 2.97 m²/s³, comfort 639 m²/s³, lane 19.5 m² s, energy 48.2 MJ, speed_excess 0.90 m²/s
 (``benchmarks/bench_envs.py --reward-sums``; the method is in ``kinetosis.envs.reward``).
 

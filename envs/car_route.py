@@ -35,9 +35,10 @@ comfort (ISO 2631-1 total value, 12 seated axes), lane, net energy (MJ; regenera
 negative), speed excess and terminal penalties, and the sickness-model terms svc_msi and salter_misc (weight
 0 and meters off unless ``sickness`` turns them on, as BusBridge); every term in ``info["reward_terms"]``.
 
-Default weights (``CAR_REWARD_WEIGHTS``): progress +1, time −0.01, msdv −0.1, comfort −0.02, lane −3,
-energy −3 (battery energy), speed_excess −1, terminal −100, occupants' worst; each term's episode sum is
-then about the progress gain for the speed-limit driver, whose measured sums (seed 0) are: progress
+Default weights (``CAR_REWARD_WEIGHTS``): progress +1, time −0.001, msdv −0.01, comfort −0.002, lane −0.3,
+energy −0.3 (battery energy), speed_excess −0.1, terminal −10, occupants' worst; each weighted term's episode
+sum is then about a tenth of the progress gain for the speed-limit driver (``kinetosis.envs.reward`` says
+why a tenth), whose measured sums (seed 0) are: progress
 2.45 km, time 231 s, msdv 20.3 m²/s³, comfort 129 m²/s³, lane 0.78 m² s, energy 0.78 MJ, speed_excess
 2.2 m²/s (``benchmarks/bench_envs.py --reward-sums``).
 
@@ -71,7 +72,8 @@ from kinetosis.envs.drive import OccupantConfig, ScenarioConfig
 from kinetosis.envs.drive_env import build_scenario, make_env_class, make_vector_env
 from kinetosis.envs.reward import RewardWeights
 
-CAR_REWARD_WEIGHTS = RewardWeights(time=-0.01, msdv=-0.1, comfort=-0.02, lane=-3.0, energy=-3.0, speed_excess=-1.0)
+CAR_REWARD_WEIGHTS = RewardWeights(time=-0.001, msdv=-0.01, comfort=-0.002, lane=-0.3, energy=-0.3,
+                                   speed_excess=-0.1)
 """The car's default weights, calibrated on the speed-limit driver's episode sums (``kinetosis.envs.reward``)."""
 
 DEFAULT_SCENARIO = ScenarioConfig(

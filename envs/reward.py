@@ -29,22 +29,26 @@ salter_misc        MISC        increment of Salter et al.'s (2019) predicted MIS
 
 Default weights (``RewardWeights()``, the bus's; the car's are ``CAR_REWARD_WEIGHTS`` in
 ``envs/car_route.py``) make the terms comparable over an episode of the baseline speed-limit driver
-(``DriveSimulation.baseline_action``, seed 0, the env's shipped scenario): each cost weight is the
-episode's progress gain divided by that term's measured episode sum, rounded to one significant
-figure, so every weighted cost sums to about the progress gain (±50 %). Measured sums (commit of
-this docstring; ``.venv/bin/python benchmarks/bench_envs.py --reward-sums`` re-measures them):
+(``DriveSimulation.baseline_action``, seed 0, the env's shipped scenario): each cost weight is a tenth
+of the episode's progress gain divided by that term's measured episode sum, rounded to one significant
+figure, so every weighted cost sums to about a tenth of the progress gain (±50 %) and the baseline's return
+is positive. A tenth, not the whole gain: with every cost as large as the progress gain the baseline's
+return was negative (bus ≈ −41) and PPO learned to crawl, since standing still on the bridge cost less
+than arriving (1 M steps: 690 m in 1200 s). Now stopping forfeits the progress and still pays time and
+exposure, so arriving pays. Measured sums (``.venv/bin/python benchmarks/bench_envs.py --reward-sums``
+re-measures them):
 
 =============  ==================  ==============  ===============  ================
 term           bus sum (383 s)     bus weight      car sum (231 s)  car weight
 =============  ==================  ==============  ===============  ================
 progress       8.50 km             +1              2.45 km          +1
-time           383 s               −0.02           231 s            −0.01
-msdv           2.97 m²/s³          −3              20.3 m²/s³       −0.1
-comfort        639 m²/s³           −0.01           129 m²/s³        −0.02
-lane           19.5 m² s           −0.4            0.78 m² s        −3
-energy         48.2 MJ (diesel)    −0.2            0.78 MJ (EV)     −3
-speed_excess   0.90 m²/s           −10             2.2 m²/s         −1
-terminal       0                   −100            0                −100
+time           383 s               −0.002          231 s            −0.001
+msdv           2.97 m²/s³          −0.3            20.3 m²/s³       −0.01
+comfort        639 m²/s³           −0.001          129 m²/s³        −0.002
+lane           19.5 m² s           −0.04           0.78 m² s        −0.3
+energy         48.2 MJ (diesel)    −0.02           0.78 MJ (EV)     −0.3
+speed_excess   0.90 m²/s           −1              2.2 m²/s         −0.1
+terminal       0                   −10             0                −10
 =============  ==================  ==============  ===============  ================
 
 The energy term is the net energy drawn from the vehicle's store: for the diesel coach the fuel's
@@ -52,8 +56,8 @@ chemical energy (tank to wheel, about three times the mechanical work at the eng
 for an EV the battery's energy change (regeneration lowers it), so its weight is set per powertrain.
 The two sickness-model terms have weight 0 by default (their meters are off by default; a non-zero weight
 needs its meter on, which the scenario checks).
-The terminal weight exceeds the whole baseline episode's net reward (bus ≈ −41, car ≈ −11), so ending
-an episode by a failure never pays.
+The terminal weight exceeds the whole baseline episode's return (progress gain minus costs, about +3 for
+the bus and +1 for the car), so ending an episode by a failure never pays.
 """
 
 from __future__ import annotations
@@ -76,13 +80,13 @@ class RewardWeights(FrozenModel):
     """Weights of the reward terms (a misspelled name is a validation error, never a silent 0)."""
 
     progress: float = Field(1.0, description="gain per km advanced")
-    time: float = Field(-0.02, description="per second elapsed")
-    msdv: float = Field(-3.0, description="per m²/s³ of MSDV² increment")
-    comfort: float = Field(-0.01, description="per m²/s³ of ∫a_v² dt increment")
-    lane: float = Field(-0.4, description="per m² s of squared lateral offset")
-    energy: float = Field(-0.2, description="per MJ of net energy drawn")
-    speed_excess: float = Field(-10.0, description="per m²/s of squared speed-limit excess")
-    terminal: float = Field(-100.0, description="once, on a failure termination")
+    time: float = Field(-0.002, description="per second elapsed")
+    msdv: float = Field(-0.3, description="per m²/s³ of MSDV² increment")
+    comfort: float = Field(-0.001, description="per m²/s³ of ∫a_v² dt increment")
+    lane: float = Field(-0.04, description="per m² s of squared lateral offset")
+    energy: float = Field(-0.02, description="per MJ of net energy drawn")
+    speed_excess: float = Field(-1.0, description="per m²/s of squared speed-limit excess")
+    terminal: float = Field(-10.0, description="once, on a failure termination")
     svc_msi: float = Field(0.0, description="per % of SVC MSI increment (needs sickness.svc)")
     salter_misc: float = Field(0.0, description="per MISC point of Salter increment (needs sickness.salter)")
     occupant_rule: OccupantRule = Field("worst", description="how per-occupant dose terms are aggregated")

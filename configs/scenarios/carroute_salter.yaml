@@ -16,3 +16,11 @@ action_mode: speed+steer+regen
 initial_speed_kmh: 40.0
 msdv_axes: [x, y, z]
 comfort_preset: iso_comfort
+reward:  # CAR_REWARD_WEIGHTS of envs/car_route.py (the method is in envs/reward.py)
+  time: -0.001
+  msdv: -0.01
+  comfort: -0.002
+  lane: -0.3
+  energy: -0.3
+  speed_excess: -0.1
+  terminal: -10.0

@@ -1,9 +1,9 @@
 # CarRoute-v0 on Salter et al.'s provocation route with both sickness models metered and in the reward, the car
 # driven by the speed-limit driver, who looks ahead, while the passengers read (Salter's reading gaze); the 6-DOF
 # SVC model reads the head of the head-neck model, the vision-motion model the seat rails (its weights were fitted
-# to seat-rail accelerations). The two sickness weights follow envs/reward.py's method: the progress gain over the
-# term's episode sum (worst occupant) for the speed-limit driver (seed 0, 230.6 s, 2.45 km): svc_msi 0.147 % -> -20,
-# salter_misc 21.8 MISC -> -0.1 (one significant figure); the other weights are CarRoute's defaults.
+# to seat-rail accelerations). The two sickness weights follow envs/reward.py's method: a tenth of the progress gain
+# over the term's episode sum (worst occupant) for the speed-limit driver (seed 0, 230.6 s, 2.45 km): svc_msi
+# 0.147 % -> -2, salter_misc 21.8 MISC -> -0.01 (one significant figure); the other weights are CarRoute's defaults.
 vehicle: car_saloon
 powertrain: ev_saloon
 aero: car
@@ -32,11 +32,12 @@ sickness:
     vision_every: 2
     motion_source: seat_fixed
 reward:
-  time: -0.01
-  msdv: -0.1
-  comfort: -0.02
-  lane: -3.0
-  energy: -3.0
-  speed_excess: -1.0
-  svc_msi: -20.0
-  salter_misc: -0.1
+  time: -0.001
+  msdv: -0.01
+  comfort: -0.002
+  lane: -0.3
+  energy: -0.3
+  speed_excess: -0.1
+  terminal: -10.0
+  svc_msi: -2.0
+  salter_misc: -0.01
