@@ -60,6 +60,7 @@ LOOP_CLOSURE_TOLERANCE_M = 0.01
 LOOP_CLOSURE_TOLERANCE_RAD = 1e-6
 _MAX_CELL_M = 1.0
 _MAX_CELL_TURN_RAD = 0.05
+_HERMITE_ERROR_M = 1e-7  # interpolation error bound of the tabulated plan positions
 _GAUSS_NODES, _GAUSS_WEIGHTS = np.polynomial.legendre.leggauss(8)
 _REAL_FIELDS = 9  # s, x, y, heading, curvature, grade, speed limit, bridge position, distance to stop
 
@@ -308,9 +309,13 @@ class Route:
 
     def _tabulate(self) -> None:
         lengths = np.diff(self.segment_start)
-        # cells of at most 1 m and at most 0.05 rad of turning, so Hermite interpolation stays sub-micrometre
+        # cells of at most 1 m and 0.05 rad of turning, and short enough that the cubic Hermite error bound
+        # h⁴ max|r| / 384 stays below _HERMITE_ERROR_M; for a clothoid |r| ≤ 3 |κ| |κ'| + |κ|³
         peak_curvature = np.maximum(np.abs(self._kappa_start), np.abs(self._kappa_start + self._kappa_rate * lengths))
-        cell_limit = np.minimum(_MAX_CELL_M, _MAX_CELL_TURN_RAD / np.maximum(peak_curvature, 1e-300))
+        fourth_derivative = 3.0 * peak_curvature * np.abs(self._kappa_rate) + peak_curvature**3
+        hermite_limit = (384.0 * _HERMITE_ERROR_M / np.maximum(fourth_derivative, 1e-300)) ** 0.25
+        cell_limit = np.minimum.reduce([np.full_like(lengths, _MAX_CELL_M), hermite_limit,
+                                        _MAX_CELL_TURN_RAD / np.maximum(peak_curvature, 1e-300)])
         cells = np.maximum(1, np.ceil(lengths / cell_limit).astype(int))
         cell_segment = np.repeat(np.arange(len(lengths)), cells)
         cell_index = np.arange(cells.sum()) - np.repeat(np.cumsum(cells) - cells, cells)
