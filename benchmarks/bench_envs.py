@@ -51,12 +51,8 @@ SINGLE_TARGET = 2_000.0  # steps/s
 VECTOR_TARGET = 50_000.0  # env-steps/s at N = 256
 
 
-def _single_rate(env: gym.Env, steps: int, repeats: int) -> float:
-    """Median steps/s of a single env over ``repeats`` timed runs of ``steps`` steps."""
-    action = np.zeros(env.action_space.shape, dtype=env.action_space.dtype)
-    env.reset(seed=0)
-    for _ in range(20):  # compile and warm caches
-        env.step(action)
+def _timed_steps_per_second(env: gym.Env, action, steps: int, repeats: int) -> float:
+    """Median steps/s over ``repeats`` runs of ``steps`` timed ``env.step`` calls (resets not timed)."""
     rates = []
     for _ in range(repeats):
         elapsed = 0.0
@@ -68,6 +64,15 @@ def _single_rate(env: gym.Env, steps: int, repeats: int) -> float:
                 env.reset()
         rates.append(steps / elapsed)
     return statistics.median(rates)
+
+
+def _single_rate(env: gym.Env, steps: int, repeats: int) -> float:
+    """Median steps/s of a single env over ``repeats`` timed runs of ``steps`` steps."""
+    action = np.zeros(env.action_space.shape, dtype=env.action_space.dtype)
+    env.reset(seed=0)
+    for _ in range(20):  # compile and warm caches
+        env.step(action)
+    return _timed_steps_per_second(env, action, steps, repeats)
 
 
 def _vector_rate(env_id: str, n_envs: int, steps: int, repeats: int) -> float:
@@ -162,17 +167,7 @@ def _highway_rate(steps: int, repeats: int) -> float | None:
     env = gym.make("highway-fast-v0")
     action = 1  # IDLE of the discrete meta-actions
     env.reset(seed=0)
-    rates = []
-    for _ in range(repeats):
-        elapsed = 0.0
-        for _ in range(steps):
-            start = time.perf_counter()
-            _, _, terminated, truncated, _ = env.step(action)
-            elapsed += time.perf_counter() - start
-            if terminated or truncated:
-                env.reset()
-        rates.append(steps / elapsed)
-    return statistics.median(rates)
+    return _timed_steps_per_second(env, action, steps, repeats)
 
 
 def _reward_sums(env_id: str) -> None:
