@@ -41,12 +41,13 @@ from kinetosis.envs.comfort.metrics import resolve_preset
 from kinetosis.envs.config import FrozenModel, load_yaml, resolve_config
 from kinetosis.envs.fused import OccupantMeterChain
 from kinetosis.envs.occupants.points import OccupantPoint, OccupantPoints, occupant_motion
-from kinetosis.envs.reward import RewardWeights, aggregate_occupants, compute_reward
+from kinetosis.envs.reward import REWARD_TERMS, RewardWeights, aggregate_occupants, weight_vector, weighted_term_sum
 from kinetosis.envs.sickness.occupant_meters import SicknessConfig, SicknessMeters
 from kinetosis.envs.vehicles.driver import Driver, DriverParams
 from kinetosis.envs.vehicles.powertrain import STATE_INDEX as POWERTRAIN_STATE
 from kinetosis.envs.vehicles.powertrain import Powertrain, load_powertrain_params
 from kinetosis.envs.vehicles.protocol import ChassisInputs, ChassisOutputs, VehicleModel
+from kinetosis.envs.vehicles.route_frame import integrate_route_frame
 from kinetosis.envs.world.aero import compiled_table, load_aero, relative_wind_loads_from_table
 from kinetosis.envs.world.bridge import DeckMotionGenerator, load_bridge
 from kinetosis.envs.world.road import RoadProfile, load_road_surfaces
@@ -287,6 +288,7 @@ class DriveSimulation:
                                            for name in self.route.surface_names])
         self._allocate()
         self.sickness = SicknessMeters(self) if config.sickness.enabled else None
+        self._reward_weights = weight_vector(config.reward)
 
     # ------------------------------------------------------------------ set-up
     def _measuring_points(self, occupants) -> list[OccupantPoint]:
@@ -411,38 +413,33 @@ class DriveSimulation:
         self.steps += 1
         self.time += config.policy_dt
 
-        # ---- reward terms
+        # ---- reward terms: rows of one (T, N) table in REWARD_TERMS order, summed by the reward's kernel
         frame = self.frame
-        progress = (frame[:, 0] - s_before) / 1000.0
-        energy = (self.net_energy() - energy_before) / 1e6
-        msdv_occupant = result["msdv_increment"].sum(axis=-1)
-        terms = {
-            "progress": progress,
-            "time": np.full(n, config.policy_dt),
-            "msdv": aggregate_occupants(msdv_occupant, config.reward.occupant_rule),
-            "comfort": aggregate_occupants(result["comfort_increment"], config.reward.occupant_rule),
-            "lane": result["lane"],
-            "energy": energy,
-            "speed_excess": result["speed_excess"],
-            "terminal": np.zeros(n),
-            "svc_msi": np.zeros(n),
-            "salter_misc": np.zeros(n),
-        }
+        rule = config.reward.occupant_rule
+        table = np.zeros((len(REWARD_TERMS), n))
+        terms = dict(zip(REWARD_TERMS, table, strict=True))  # row views
+        terms["progress"][:] = (frame[:, 0] - s_before) / 1000.0
+        terms["time"][:] = config.policy_dt
+        terms["msdv"][:] = aggregate_occupants(result["msdv_increment"].sum(axis=-1), rule)
+        terms["comfort"][:] = aggregate_occupants(result["comfort_increment"], rule)
+        terms["lane"][:] = result["lane"]
+        terms["energy"][:] = (self.net_energy() - energy_before) / 1e6
+        terms["speed_excess"][:] = result["speed_excess"]
         if self.sickness is not None:
             sickness = self.sickness.update(self)
-            terms["svc_msi"] = aggregate_occupants(sickness.svc_msi, config.reward.occupant_rule)
-            terms["salter_misc"] = aggregate_occupants(sickness.salter_misc, config.reward.occupant_rule)
-        reason = self._termination(result, terms)
-        blowup = reason == TERMINATION_REASONS.index("physics_blowup")
+            terms["svc_msi"][:] = aggregate_occupants(sickness.svc_msi, rule)
+            terms["salter_misc"][:] = aggregate_occupants(sickness.salter_misc, rule)
+        reason = self._termination(result, table)
+        blowup = reason == _PHYSICS_BLOWUP
         any_blowup = bool(blowup.any())
         if any_blowup:
-            for value in terms.values():  # a diverged vehicle's terms mean nothing; its penalty is the terminal term
-                value[blowup] = 0.0
+            table[:, blowup] = 0.0  # a diverged vehicle's terms mean nothing; its penalty is the terminal term
             self.frame[blowup] = frame_before[blowup]
             if self.sickness is not None:
                 self.sickness.reset(blowup)
-        terms["terminal"] = _FAILURES[reason].astype(np.float64)
-        reward, terms = compute_reward(terms, config.reward)
+        terms["terminal"][:] = _FAILURES[reason]
+        reward = np.empty(n)
+        weighted_term_sum(table, self._reward_weights, reward)
         terminated = reason > 0
         truncated = ~terminated & (self.time >= self.total_seconds_cap - 1e-9)
         observation = self.observation()
@@ -504,10 +501,9 @@ class DriveSimulation:
         lon = self._resistance(speed, grade)
         force = self.powertrain.force_for_acceleration(accel_command, lon)
         loads = self._driven_axle_load()
-        self.powertrain_state, pt = self.powertrain.substep(
+        self.powertrain_state, axle_force = self.powertrain.advance(
             self.powertrain_state, force, speed, loads, config.policy_dt, regen_share=regen_share
         )
-        axle_force = pt.axle_force_x
 
         # ---- predicted path over the substeps
         s_path = self.frame[:, :1] + speed[:, None] * self._substep_times  # (N, k)
@@ -540,17 +536,12 @@ class DriveSimulation:
         self.last_outputs = outputs
         self.axle_force = axle_force
 
-        # ---- route frame over the substeps (explicit Euler per sample, vectorised with cumulative sums)
-        s0, e_y0, e_psi0 = self.frame.T
-        v_x, v_y, yaw_rate = outputs.speed, outputs.lateral_velocity, outputs.yaw_rate
-        factor = 1.0 - path.curvature * e_y0[:, None]
-        s_rate = (v_x * np.cos(e_psi0)[:, None] - v_y * np.sin(e_psi0)[:, None]) / factor
-        e_psi = e_psi0[:, None] + dt * np.cumsum(yaw_rate - path.curvature * s_rate, axis=1)
-        e_y = e_y0[:, None] + dt * np.cumsum(v_x * np.sin(e_psi) + v_y * np.cos(e_psi), axis=1)
+        # ---- route frame over the substeps (envs/vehicles/route_frame.py: explicit Euler per sample, compiled)
+        v_x = outputs.speed
         frame = np.empty((n, 3))
-        frame[:, 0] = s0 + dt * s_rate.sum(axis=1)
-        frame[:, 1] = e_y[:, -1]
-        frame[:, 2] = e_psi[:, -1]
+        lane = np.empty(n)
+        integrate_route_frame(self.frame, v_x, outputs.lateral_velocity, outputs.yaw_rate, path.curvature, dt,
+                              frame, lane)
         self.frame = frame
         self.last_accel = outputs.accel_cog[:, -1, :2].copy()
 
@@ -559,13 +550,12 @@ class DriveSimulation:
         msdv_increment, comfort_increment = self._meter_chain.update(outputs)
         self._last_table = None
 
-        limit = path.speed_limit
-        excess = np.maximum(v_x - limit, 0.0)
+        excess = np.maximum(v_x - path.speed_limit, 0.0)
         return {
             "msdv_increment": msdv_increment,
             "comfort_increment": comfort_increment,
-            "lane": dt * np.sum(e_y**2, axis=1),
-            "speed_excess": dt * np.sum(excess**2, axis=1),
+            "lane": lane,
+            "speed_excess": dt * np.sum(excess * excess, axis=1),
             "outputs": outputs,
         }
 
@@ -652,16 +642,14 @@ class DriveSimulation:
         table = table.reshape(n, k, self.n_occupants, len(_SURFACES), 6)
         return np.moveaxis(table, 1, -1)
 
-    def _termination(self, result, terms: dict[str, np.ndarray]) -> np.ndarray:
+    def _termination(self, result, term_table: np.ndarray) -> np.ndarray:
         """The termination reason of every vehicle, (N,) indices into :data:`TERMINATION_REASONS`.
 
         One compiled pass (:func:`termination_reasons`); a blown-up vehicle's physics restarts here.
         """
         config = self.config.termination
         outputs = result["outputs"]
-        finite_terms = np.ones(self.n, dtype=bool)
-        for value in terms.values():
-            finite_terms &= np.isfinite(value)
+        finite_terms = np.isfinite(term_table).all(axis=0)
         reason = np.empty(self.n, dtype=np.int64)
         any_blowup = termination_reasons(self.chassis_state, self.speed_column, finite_terms, self.frame,
                                          outputs.wheel_loads, outputs.roll, self.route.length - 1e-6,
@@ -702,55 +690,48 @@ class DriveSimulation:
             ObservationField("elapsed_time", 1, self.config.max_episode_seconds, "s", "time since the reset"),
         )
 
-    def observation_values(self) -> dict[str, np.ndarray]:
-        """The unscaled observation fields, each (N, width), in physical units."""
-        state = self.chassis_state
-        speed = state[:, self.speed_column]
-        s, e_y, e_psi = self.frame.T
-        ahead = self._preview()
-        wind_speed, wind_angle = self.wind_observation
-        return {
-            "speed": speed,
-            "accel_x": self.last_accel[:, 0],
-            "accel_y": self.last_accel[:, 1],
-            "lateral_offset": e_y,
-            "heading_error": e_psi,
-            "yaw_rate": state[:, self.speed_column + 2],
-            "preview_curvature": ahead.curvature,
-            "preview_speed_limit": ahead.speed_limit,
-            "preview_roughness": self._roughness_levels[ahead.surface_index],
-            "wind_speed": wind_speed,
-            "wind_direction": np.array([np.sin(wind_angle), np.cos(wind_angle)]).T,  # (N, 2): sin, cos
-            "msdv": np.sqrt(self.msdv_meter.msdv_squared.sum(axis=-1)).max(axis=-1),
-            "comfort_rms": np.sqrt(self.comfort_meter.total_mean_square).max(axis=-1),
-            "state_of_charge": self.powertrain_state[:, POWERTRAIN_STATE["soc"]],
-            "distance_to_go": self.route.length - s,
-            "elapsed_time": self.time,
-        }
-
     def observation(self) -> np.ndarray:
         """The (N, D) float32 observation: every field of :meth:`observation_layout` divided by its scale.
 
+        Each field is written straight into its columns (physical units, then one division by the scales).
         Scaled values are clipped to ±:data:`OBSERVATION_BOUND` (the observation space's bounds), which
         ordinary driving never reaches.
         """
-        values = self.observation_values()
-        fields, scales = self._observation_columns
-        observation = np.empty((self.n, scales.size))
-        for name, columns, width in fields:
-            observation[:, columns] = values[name].reshape(self.n, width)
-        np.divide(observation, scales, out=observation)
+        column, scales = self._observation_columns
+        state, frame = self.chassis_state, self.frame
+        ahead = self._preview()
+        wind_speed, wind_angle = self.wind_observation
+        raw = np.empty((self.n, scales.size))
+        raw[:, column["speed"]] = state[:, self.speed_column]
+        raw[:, column["accel_x"]] = self.last_accel[:, 0]
+        raw[:, column["accel_y"]] = self.last_accel[:, 1]
+        raw[:, column["lateral_offset"]] = frame[:, 1]
+        raw[:, column["heading_error"]] = frame[:, 2]
+        raw[:, column["yaw_rate"]] = state[:, self.speed_column + 2]
+        raw[:, column["preview_curvature"]] = ahead.curvature
+        raw[:, column["preview_speed_limit"]] = ahead.speed_limit
+        raw[:, column["preview_roughness"]] = self._roughness_levels[ahead.surface_index]
+        raw[:, column["wind_speed"]] = wind_speed
+        raw[:, column["wind_direction"].start] = np.sin(wind_angle)  # sin, then cos, of the angle to the heading
+        raw[:, column["wind_direction"].start + 1] = np.cos(wind_angle)
+        raw[:, column["msdv"]] = np.sqrt(self.msdv_meter.msdv_squared.sum(axis=-1).max(axis=-1))  # worst occupant
+        raw[:, column["comfort_rms"]] = np.sqrt(self.comfort_meter.total_mean_square.max(axis=-1))
+        raw[:, column["state_of_charge"]] = self.powertrain_state[:, POWERTRAIN_STATE["soc"]]
+        raw[:, column["distance_to_go"]] = self.route.length - frame[:, 0]
+        raw[:, column["elapsed_time"]] = self.time
+        np.divide(raw, scales, out=raw)
         # clip to ±bound (NaN stays NaN, as with np.clip)
-        np.minimum(np.maximum(observation, -OBSERVATION_BOUND, out=observation), OBSERVATION_BOUND, out=observation)
-        return observation.astype(np.float32)
+        np.minimum(np.maximum(raw, -OBSERVATION_BOUND, out=raw), OBSERVATION_BOUND, out=raw)
+        return raw.astype(np.float32)
 
     @functools.cached_property
-    def _observation_columns(self) -> tuple[tuple[tuple[str, slice, int], ...], np.ndarray]:
-        """(name, column slice, width) of every observation field, and the (D,) row of their scales."""
+    def _observation_columns(self) -> tuple[dict[str, int | slice], np.ndarray]:
+        """Each field's columns (the column itself for a field of width 1, else a slice) and the (D,) row of the
+        scales."""
         layout = self.observation_layout()
         slices = observation_slices(layout)
-        return (tuple((field.name, slices[field.name], field.width) for field in layout),
-                np.concatenate([np.full(field.width, field.scale) for field in layout]))
+        columns = {field.name: slices[field.name].start if field.width == 1 else slices[field.name] for field in layout}
+        return columns, np.concatenate([np.full(field.width, field.scale) for field in layout])
 
 
 _ROUTE_END, _LANE_DEPARTURE, _WHEEL_LIFT_OFF, _ROLLOVER, _PHYSICS_BLOWUP = range(1, len(TERMINATION_REASONS))

@@ -65,6 +65,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Literal
 
+import numba
 import numpy as np
 from kinetosis.envs.config import FrozenModel
 from pydantic import Field
@@ -116,7 +117,7 @@ def compute_reward(terms: Mapping[str, np.ndarray], weights: RewardWeights) -> t
     Returns
     -------
     reward
-        ``(N,)`` float64.
+        ``(N,)`` float64: :func:`weighted_term_sum` of the terms in :data:`REWARD_TERMS` order.
     terms
         The same terms as a plain dict in :data:`REWARD_TERMS` order.
     """
@@ -125,7 +126,26 @@ def compute_reward(terms: Mapping[str, np.ndarray], weights: RewardWeights) -> t
     if missing or unknown:
         raise ValueError(f"reward terms: missing {missing}, unknown {unknown}; expected {list(REWARD_TERMS)}")
     ordered = {name: np.asarray(terms[name], dtype=np.float64) for name in REWARD_TERMS}
-    reward = np.zeros_like(ordered["progress"])
-    for name, value in ordered.items():
-        reward = reward + getattr(weights, name) * value
+    table = np.stack(list(ordered.values()))
+    reward = np.empty(table.shape[1:])
+    weighted_term_sum(table.reshape(len(REWARD_TERMS), -1), weight_vector(weights), reward.reshape(-1))
     return reward, ordered
+
+
+def weight_vector(weights: RewardWeights) -> np.ndarray:
+    """The weights as a ``(T,)`` array in :data:`REWARD_TERMS` order."""
+    return np.array([getattr(weights, name) for name in REWARD_TERMS], dtype=np.float64)
+
+
+@numba.njit(cache=True, fastmath=False)
+def weighted_term_sum(table, weights, out):
+    """``out[i] = Σ_t weights[t] · table[t, i]``, summed from 0 in term order t = 0, 1, ... (``table`` (T, N)).
+
+    The fixed order makes each vehicle's reward independent of the batch size (the simulation's step calls
+    this directly on its (T, N) table of terms; :func:`compute_reward` is the checked entry point).
+    """
+    for i in range(table.shape[1]):
+        total = 0.0
+        for term in range(table.shape[0]):
+            total = total + weights[term] * table[term, i]
+        out[i] = total

@@ -391,13 +391,39 @@ class Powertrain:
         new_state, drive_force, regen_force, friction_force, available, energies = kernel(
             state, force_command, speed, driven_axle_load, share, adhesion, float(dt), *self._kernel_constants
         )
-        drive_share, brake_share = self._axle_shares
-        axle_force_x = np.outer(drive_force - regen_force, drive_share) - np.outer(friction_force, brake_share)
+        axle_force_x = self._axle_forces(drive_force, regen_force, friction_force)
         outputs = PowertrainOutputs(
             axle_force_x, drive_force, regen_force, friction_force, available, *energies.T,
             soc=new_state[:, STATE_INDEX["soc"]],
         )
         return new_state, outputs
+
+    def advance(self, state: np.ndarray, force_command: np.ndarray, speed: np.ndarray, driven_axle_load: np.ndarray,
+                dt: float, regen_share: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`substep` for the simulation core: the new state and the axle forces (N, n_axles) [N] only.
+
+        The caller guarantees what :meth:`substep` checks (float64 (N,) finite inputs, a share in [0, 1] under
+        ``commanded`` blending and None otherwise, dt > 0); the config's adhesion coefficient applies. The same
+        kernel, so the same bits as :meth:`substep`; it skips the checks and the outputs record, which cost more
+        than the kernel for one vehicle.
+        """
+        n = state.shape[0]
+        regen = self.params.regen
+        if regen_share is None:
+            regen_share = np.full(n, regen.fixed_ratio if regen is not None and regen.blending == "fixed_ratio"
+                                  else 1.0)
+        adhesion = np.full(n, self.params.drive.adhesion_coefficient)
+        kernel = _substep_fused if self.fused else _substep_kernel
+        new_state, drive_force, regen_force, friction_force, _, _ = kernel(
+            state, force_command, speed, driven_axle_load, regen_share, adhesion, float(dt), *self._kernel_constants
+        )
+        return new_state, self._axle_forces(drive_force, regen_force, friction_force)
+
+    def _axle_forces(self, drive_force, regen_force, friction_force) -> np.ndarray:
+        """(N, n_axles) longitudinal tyre forces [N]: drive minus regen by the drive's axle shares, friction by the
+        brakes'."""
+        drive_share, brake_share = self._axle_shares
+        return np.outer(drive_force - regen_force, drive_share) - np.outer(friction_force, brake_share)
 
     @cached_property
     def _axle_shares(self) -> tuple[np.ndarray, np.ndarray]:

@@ -14,10 +14,15 @@ kinematics, e.g. Rajamani, *Vehicle Dynamics and Control*, §2.5; Werling et al.
 v_x, v_y, ω_z and κ at their values for the substep (κ is the route's curvature at the vehicle's s at the
 start of the substep; over a 5 ms substep at 30 m/s the vehicle moves 15 cm, far less than any change in
 curvature of a road). State (N, 3): columns s, e_y, e_ψ.
+
+:func:`integrate_route_frame` is the simulation's per-policy-step form: the k physics samples of one policy
+step in one compiled pass (explicit Euler per sample), with :func:`integrate_route_frame_numpy` as its
+reference.
 """
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 ROUTE_FRAME_STATES = ("s", "e_y", "e_psi")
@@ -82,3 +87,65 @@ def world_pose(route_x, route_y, route_heading, e_y, e_psi) -> tuple[np.ndarray,
     route_heading = np.asarray(route_heading, dtype=np.float64)
     e_y = np.asarray(e_y, dtype=np.float64)
     return route_x - e_y * np.sin(route_heading), route_y + e_y * np.cos(route_heading), route_heading + e_psi
+
+
+def integrate_route_frame_numpy(frame, v_x, v_y, yaw_rate, curvature, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """The route-frame pose after k physics samples and ∫ e_y² dt over them (numpy reference of the kernel).
+
+    The policy step's integration (``DriveSimulation``): explicit Euler per sample, with ṡ's factors
+    cos e_ψ, sin e_ψ and 1 − κ e_y taken at the start of the policy step (e_ψ and e_y change by well under a
+    percent of a radian and a centimetre over 0.1 s), while e_ψ and e_y accumulate sample by sample.
+
+    Parameters
+    ----------
+    frame
+        (N, 3) s [m], e_y [m], e_ψ [rad] at the start of the step.
+    v_x, v_y, yaw_rate, curvature
+        (N, k) the chassis's velocities [m/s] and yaw rate [rad/s] at each sample, the route's κ [1/m] there.
+    dt
+        Physics sample interval [s].
+
+    Returns
+    -------
+    new_frame, lane_integral
+        (N, 3) the pose after the k samples; (N,) Σ_j e_y,j² dt [m² s].
+    """
+    s0, e_y0, e_psi0 = frame[:, 0], frame[:, 1], frame[:, 2]
+    factor = 1.0 - curvature * e_y0[:, None]
+    s_rate = (v_x * np.cos(e_psi0)[:, None] - v_y * np.sin(e_psi0)[:, None]) / factor  # ṡ (Frenet)
+    e_psi = e_psi0[:, None] + dt * np.cumsum(yaw_rate - curvature * s_rate, axis=1)  # ė_ψ = ω_z − κ ṡ
+    e_y = e_y0[:, None] + dt * np.cumsum(v_x * np.sin(e_psi) + v_y * np.cos(e_psi), axis=1)  # ė_y
+    s = s0.copy()
+    for j in range(s_rate.shape[1]):  # the kernel's summation order
+        s = s + dt * s_rate[:, j]
+    lane = np.zeros_like(s0)
+    for j in range(e_y.shape[1]):
+        lane = lane + e_y[:, j] * e_y[:, j]
+    return np.stack([s, e_y[:, -1], e_psi[:, -1]], axis=1), dt * lane
+
+
+@numba.njit(cache=True, fastmath=False)
+def integrate_route_frame(frame, v_x, v_y, yaw_rate, curvature, dt, new_frame, lane_integral):
+    """Compiled :func:`integrate_route_frame_numpy`: fills ``new_frame`` (N, 3) and ``lane_integral`` (N,).
+
+    The same operations in the same order per vehicle (the running sums of ``np.cumsum``), so the two agree
+    to the last bit.
+    """
+    for i in range(frame.shape[0]):
+        s, e_y0, e_psi0 = frame[i, 0], frame[i, 1], frame[i, 2]
+        cos_0, sin_0 = np.cos(e_psi0), np.sin(e_psi0)
+        heading_sum = 0.0
+        offset_sum = 0.0
+        lane = 0.0
+        e_y, e_psi = e_y0, e_psi0
+        for j in range(v_x.shape[1]):
+            factor = 1.0 - curvature[i, j] * e_y0
+            s_rate = (v_x[i, j] * cos_0 - v_y[i, j] * sin_0) / factor
+            heading_sum = heading_sum + (yaw_rate[i, j] - curvature[i, j] * s_rate)
+            e_psi = e_psi0 + dt * heading_sum
+            offset_sum = offset_sum + (v_x[i, j] * np.sin(e_psi) + v_y[i, j] * np.cos(e_psi))
+            e_y = e_y0 + dt * offset_sum
+            s = s + dt * s_rate
+            lane = lane + e_y * e_y
+        new_frame[i, 0], new_frame[i, 1], new_frame[i, 2] = s, e_y, e_psi
+        lane_integral[i] = dt * lane

@@ -252,6 +252,22 @@ def test_fused_and_numpy_paths_agree(rng, name):
     np.testing.assert_allclose(out_fused.axle_force_x, out_reference.axle_force_x, rtol=1e-13, atol=1e-12)
 
 
+@settings(max_examples=10, deadline=None)
+@given(rng=command_sequences, name=st.sampled_from(SHIPPED))
+def test_unchecked_advance_equals_substep(rng, name):
+    """The simulation core's fast path runs the same kernel: the same state and axle forces to the bit."""
+    train = powertrain(name)
+    n = 16
+    commanded = train.params.regen is not None and train.params.regen.blending == "commanded"
+    state = train.initial_state(n, rng.uniform(0, 1, n))
+    args = (rng.uniform(-3, 3, n) * train.mass, rng.uniform(0.0, 40, n), rng.uniform(0, 3e4, n), 0.1,
+            rng.uniform(0, 1, n) if commanded else None)
+    new_state, outputs = train.substep(state, *args)
+    fast_state, axle_force = train.advance(state, *args)
+    np.testing.assert_array_equal(fast_state, new_state)
+    np.testing.assert_array_equal(axle_force, outputs.axle_force_x)
+
+
 def test_masked_reset_only_touches_masked_rows():
     train = powertrain("ev_saloon")
     state, _ = train.substep(train.initial_state(3), np.full(3, -3000.0), np.full(3, 10.0), np.full(3, 1e5), 0.1)

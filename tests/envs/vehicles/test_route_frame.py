@@ -4,7 +4,13 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from kinetosis.envs.vehicles.route_frame import advance_route_frame, route_frame_rates, world_pose
+from kinetosis.envs.vehicles.route_frame import (
+    advance_route_frame,
+    integrate_route_frame,
+    integrate_route_frame_numpy,
+    route_frame_rates,
+    world_pose,
+)
 
 
 def arc_pose(s, radius):
@@ -79,3 +85,50 @@ def test_beyond_centre_of_curvature_and_bad_arguments_raise():
         advance_route_frame(np.zeros((2, 2)), 1.0, 0.0, 0.0, 0.0, 0.01)
     with pytest.raises(ValueError, match="dt"):
         advance_route_frame(np.zeros((1, 3)), 1.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def _random_step(rng, n=5, k=20):
+    frame = np.column_stack([rng.uniform(0, 500, n), rng.normal(0, 0.3, n), rng.normal(0, 0.05, n)])
+    v_x = rng.uniform(5, 30, (n, k))
+    v_y = rng.normal(0, 0.2, (n, k))
+    yaw_rate = rng.normal(0, 0.1, (n, k))
+    curvature = rng.normal(0, 0.005, (n, k))
+    return frame, v_x, v_y, yaw_rate, curvature
+
+
+def test_compiled_policy_step_integration_matches_its_numpy_reference():
+    frame, v_x, v_y, yaw_rate, curvature = _random_step(np.random.default_rng(3))
+    new_frame, lane = np.empty((5, 3)), np.empty(5)
+    integrate_route_frame(frame, v_x, v_y, yaw_rate, curvature, 0.005, new_frame, lane)
+    reference_frame, reference_lane = integrate_route_frame_numpy(frame, v_x, v_y, yaw_rate, curvature, 0.005)
+    # numpy's and libm's sin/cos may differ in the last bit; everything else is the same sequence
+    np.testing.assert_allclose(new_frame, reference_frame, rtol=1e-13, atol=1e-13)
+    np.testing.assert_allclose(lane, reference_lane, rtol=1e-12, atol=1e-15)
+
+
+def test_policy_step_integration_closed_forms():
+    k, dt = 20, 0.005
+    # on a straight road, heading along it: s advances v k dt, e_y and e_psi stay; lane = k e_y² dt
+    frame = np.array([[100.0, 0.4, 0.0]])
+    v = np.full((1, k), 12.0)
+    new_frame, lane = np.empty((1, 3)), np.empty(1)
+    integrate_route_frame(frame, v, np.zeros((1, k)), np.zeros((1, k)), np.zeros((1, k)), dt, new_frame, lane)
+    np.testing.assert_allclose(new_frame, [[100.0 + 12.0 * k * dt, 0.4, 0.0]], rtol=1e-14)
+    np.testing.assert_allclose(lane, [k * 0.4**2 * dt], rtol=1e-14)
+    # following a circle of radius R on its centre line (yaw rate v/R): the pose stays on the line
+    radius = 80.0
+    frame = np.array([[0.0, 0.0, 0.0]])
+    integrate_route_frame(frame, v, np.zeros((1, k)), v / radius, np.full((1, k), 1.0 / radius), dt, new_frame, lane)
+    np.testing.assert_allclose(new_frame, [[12.0 * k * dt, 0.0, 0.0]], atol=1e-15)
+
+
+def test_policy_step_integration_agrees_with_the_midpoint_substeps():
+    """Over one 0.1-s step the frozen-factor Euler form stays within O(dt) of k midpoint substeps."""
+    frame, v_x, v_y, yaw_rate, curvature = _random_step(np.random.default_rng(4))
+    new_frame, lane = np.empty((5, 3)), np.empty(5)
+    integrate_route_frame(frame, v_x, v_y, yaw_rate, curvature, 0.005, new_frame, lane)
+    state = frame.copy()
+    for j in range(v_x.shape[1]):
+        state = advance_route_frame(state, v_x[:, j], v_y[:, j], yaw_rate[:, j], curvature[:, j], 0.005)
+    np.testing.assert_allclose(new_frame[:, 0], state[:, 0], atol=2e-3)  # [m] over ~2 m travelled
+    np.testing.assert_allclose(new_frame[:, 1:], state[:, 1:], atol=2e-3)
