@@ -287,9 +287,10 @@ class DeckMotionGenerator:
     """Online, batched deck-motion synthesis for N vehicles, each with its own storm realisation.
 
     Each realisation draws from its own normal stream (:class:`~kinetosis.envs.world.noise.VehicleNormals`)
-    and every step is computed element by element (numba kernels over the realisations and vehicles, the
-    time loop inside; :func:`advance_modes_numpy` and :func:`synthesise_numpy` are the numpy references), so
-    vehicle i's motion is bit-identical for any N and whatever the other vehicles' resets.
+    and every step is one compiled call that works vehicle by vehicle (the loops over samples innermost;
+    :func:`advance_modes_numpy` and :func:`synthesise_numpy` are the numpy references), so vehicle i's motion
+    is bit-identical for any N, at any place in the batch and whatever the other vehicles' resets. A vehicle
+    off the deck for a whole call costs only its exact modal updates.
 
     Parameters
     ----------
@@ -336,11 +337,16 @@ class DeckMotionGenerator:
         # Exact updates at most every T_min/40 (≥ 40 per period of the fastest mode); Hermite in between.
         shortest_period = float(np.min(2.0 * np.pi / self.modes.angular_frequency))
         self.samples_per_update = max(1, int(shortest_period / (INTERPOLATION_POINTS_PER_PERIOD * self.dt)))
+        self._schedules: dict[int, ModalSchedule] = {}
         self._initial_gain = _psd_sqrt(covariance)
-        self._scale = _load_scale(self.modes, covariance)
-        self._mode_numbers = self.modes.number.astype(np.int64)
-        self._families = self.modes.family.astype(np.int64)
-        self._wavenumber = self.modes.number * np.pi / bridge.length  # k_j = j π / L_b, rad/m
+        omega = self.modes.angular_frequency
+        # rows ω² (rad²/s²), 2ζω (1/s), load scale c, wavenumber k_j = j π / L_b (rad/m), each (M,)
+        self._mode_constants = np.stack([
+            omega**2, 2.0 * self.modes.damping_ratio * omega, _load_scale(self.modes, covariance),
+            self.modes.number * np.pi / bridge.length,
+        ])
+        self._mode_indices = np.stack([self.modes.number, self.modes.family]).astype(np.int64)  # j, family
+        self._no_speed = np.zeros((n_vehicles, 1))
         n_realisations = 1 if shared else n_vehicles
         if shared and not isinstance(seed, Sequence):
             seed = [seed]
@@ -402,6 +408,9 @@ class DeckMotionGenerator:
         Returns
         -------
         DeckMotion
+            New arrays each call. A realisation whose vehicles are all off the deck during the call only has
+            its modal state advanced (the motion there is zero), which leaves its stream and state, and so
+            its later motion, exactly as if its modes had been interpolated.
         """
         arc_position = np.ascontiguousarray(arc_position, dtype=float)
         if arc_position.ndim != 3 or arc_position.shape[0] != self.n_vehicles:
@@ -409,17 +418,25 @@ class DeckMotionGenerator:
                 f"arc_position must have shape (N={self.n_vehicles}, n_samples, n_axles), got {arc_position.shape}"
             )
         n_samples = arc_position.shape[1]
-        has_speed = along_deck_speed is not None
-        speed = np.zeros((self.n_vehicles, n_samples))
-        if has_speed:
-            given = np.asarray(along_deck_speed, dtype=float).reshape(self.n_vehicles, -1)
-            speed[:] = np.broadcast_to(given, (self.n_vehicles, n_samples))
-        q, q_dot, q_ddot = self._advance(n_samples)
+        schedule = self._schedules.get(n_samples) or self._schedule(n_samples)
+        if along_deck_speed is None:
+            speed = self._no_speed
+        else:
+            speed = np.asarray(along_deck_speed, dtype=float)
+            if speed.shape not in ((self.n_vehicles,), (self.n_vehicles, 1), (self.n_vehicles, n_samples)):
+                raise ValueError(
+                    f"along_deck_speed must have shape (N={self.n_vehicles},) or (N, n_samples={n_samples}), "
+                    f"got {speed.shape}"
+                )
+            speed = speed.reshape(self.n_vehicles, -1)
+        noise = self._normals.draw(schedule.noise_shape)
         motion = np.empty((3, *arc_position.shape, len(FAMILIES)))
-        _synthesise(
-            q, q_dot, q_ddot, arc_position, speed, has_speed, self._mode_numbers, self._families,
-            self._wavenumber, self.bridge.length, motion,
+        _deck_step(
+            self._state, noise, schedule.update_counts, schedule.transitions, schedule.noise_gains,
+            schedule.hermite_basis, self._mode_constants, self._mode_indices, arc_position, speed,
+            along_deck_speed is not None, self.bridge.length, motion,
         )
+        self.time += n_samples * self.dt
         return DeckMotion(motion[0], motion[1], motion[2])
 
     def _discretisation(self, n_steps: int) -> tuple[np.ndarray, np.ndarray]:
@@ -436,30 +453,23 @@ class DeckMotionGenerator:
         return self._discretisations[n_steps]
 
     def _schedule(self, n_samples: int) -> ModalSchedule:
-        """Exact updates of at most ``samples_per_update`` Δt covering n_samples, with the Hermite basis."""
-        counts = [self.samples_per_update] * (n_samples // self.samples_per_update)
-        if n_samples % self.samples_per_update:
-            counts.append(n_samples % self.samples_per_update)
-        transitions, gains = zip(*(self._discretisation(count) for count in counts), strict=True)
-        return ModalSchedule(
-            update_counts=np.array(counts, dtype=np.int64),
-            transitions=np.stack(transitions),
-            noise_gains=np.stack(gains),
-            hermite_basis=np.concatenate([_hermite_basis(count, count * self.dt) for count in counts]),
-        )
+        """Exact updates of at most ``samples_per_update`` Δt covering n_samples, with the Hermite basis.
 
-    def _advance(self, n_samples: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Modal q, q̇, q̈ at the n_samples sample times, each (R, n_samples, M); the state moves on n_samples Δt."""
-        schedule = self._schedule(n_samples)
-        noise = self._normals.draw((schedule.update_counts.size, *self._state_shape))
-        q, q_dot, q_ddot = (np.empty((self._state.shape[0], n_samples, self.modes.number.size)) for _ in range(3))
-        _advance_modes(
-            self._state, noise, schedule.update_counts, schedule.transitions, schedule.noise_gains,
-            schedule.hermite_basis, self.modes.angular_frequency**2,
-            2.0 * self.modes.damping_ratio * self.modes.angular_frequency, self._scale, q, q_dot, q_ddot,
-        )
-        self.time += n_samples * self.dt
-        return q, q_dot, q_ddot
+        Built once per n_samples (it depends on nothing else) and kept for the later calls.
+        """
+        if n_samples not in self._schedules:
+            counts = [self.samples_per_update] * (n_samples // self.samples_per_update)
+            if n_samples % self.samples_per_update:
+                counts.append(n_samples % self.samples_per_update)
+            transitions, gains = zip(*(self._discretisation(count) for count in counts), strict=True)
+            self._schedules[n_samples] = ModalSchedule(
+                update_counts=np.array(counts, dtype=np.int64),
+                transitions=np.stack(transitions),
+                noise_gains=np.stack(gains),
+                hermite_basis=np.concatenate([_hermite_basis(count, count * self.dt) for count in counts], axis=1),
+                noise_shape=(len(counts), *self._state_shape),
+            )
+        return self._schedules[n_samples]
 
 
 @dataclass(frozen=True)
@@ -472,19 +482,23 @@ class ModalSchedule:
         Samples covered by each update (h = count Δt).
     transitions, noise_gains : ndarray, shape (U, M, 3, 3)
         Φ and G of each update.
-    hermite_basis : ndarray, shape (n_samples, 6)
+    hermite_basis : ndarray, shape (6, n_samples)
         Per sample at τ = i/count of its update: h00, h h10, h01, h h11 (cubic Hermite on [0, 1], slopes
-        scaled by the interval h, s) and 1 − τ, τ (linear load).
+        scaled by the interval h, s) and 1 − τ, τ (linear load); one row per function, so that a kernel's
+        loop over the samples reads contiguous memory.
+    noise_shape : tuple of int
+        (U, M, 3): the standard normals one realisation draws per call.
     """
 
     update_counts: np.ndarray
     transitions: np.ndarray
     noise_gains: np.ndarray
     hermite_basis: np.ndarray
+    noise_shape: tuple[int, int, int]
 
 
 def _hermite_basis(n_steps: int, interval: float) -> np.ndarray:
-    """Rows (h00, h h10, h01, h h11, 1 − τ, τ) at τ = i/n_steps, i < n_steps, shape (n_steps, 6)."""
+    """Rows h00, h h10, h01, h h11, 1 − τ, τ at τ = i/n_steps, i < n_steps, shape (6, n_steps)."""
     tau = np.arange(n_steps) / n_steps
     tau_2, tau_3 = tau * tau, tau * tau * tau
     return np.stack(
@@ -495,8 +509,7 @@ def _hermite_basis(n_steps: int, interval: float) -> np.ndarray:
             interval * (tau_3 - tau_2),
             1 - tau,
             tau,
-        ],
-        axis=1,
+        ]
     )
 
 
@@ -533,14 +546,14 @@ def advance_modes_numpy(
             _apply_mode_matrices(schedule.transitions[update], state)
             + _apply_mode_matrices(schedule.noise_gains[update], noise[:, update])
         )
-        basis = schedule.hermite_basis[first : first + count][None, :, None, :]
+        basis = schedule.hermite_basis[:, None, first : first + count, None]  # (6, 1, count, 1)
         start_acceleration = -omega_squared * state[..., 0] - damping * state[..., 1] + state[..., 2]
         end_acceleration = -omega_squared * end[..., 0] - damping * end[..., 1] + end[..., 2]
         x0, x1, y0, y1 = (value[:, None] for value in (state[..., 0], state[..., 1], end[..., 0], end[..., 1]))
-        q = basis[..., 0] * x0 + basis[..., 1] * x1 + basis[..., 2] * y0 + basis[..., 3] * y1
-        q_dot = (basis[..., 0] * x1 + basis[..., 1] * start_acceleration[:, None] + basis[..., 2] * y1
-                 + basis[..., 3] * end_acceleration[:, None])
-        load = basis[..., 4] * state[:, None, :, 2] + basis[..., 5] * end[:, None, :, 2]
+        q = basis[0] * x0 + basis[1] * x1 + basis[2] * y0 + basis[3] * y1
+        q_dot = (basis[0] * x1 + basis[1] * start_acceleration[:, None] + basis[2] * y1
+                 + basis[3] * end_acceleration[:, None])
+        load = basis[4] * state[:, None, :, 2] + basis[5] * end[:, None, :, 2]
         q_ddot = -omega_squared * q - damping * q_dot + load
         outputs.append((q * scale, q_dot * scale, q_ddot * scale))
         state = end
@@ -550,42 +563,47 @@ def advance_modes_numpy(
 
 
 @numba.njit(cache=True)
-def _advance_modes(
-    state, noise, update_counts, transitions, noise_gains, hermite_basis, omega_squared, damping, scale,
-    q_out, q_dot_out, q_ddot_out,
+def _advance_realisation(
+    state, noise, update_counts, transitions, noise_gains, hermite_basis, mode_constants, interpolate, modal,
 ):  # pragma: no cover - compiled; checked against advance_modes_numpy
-    """Compiled :func:`advance_modes_numpy`; ``state`` is advanced in place, the outputs filled."""
-    n_realisations, n_modes = state.shape[0], state.shape[1]
+    """Compiled :func:`advance_modes_numpy` for one realisation: ``state`` (M, 3) is advanced in place.
+
+    ``noise`` is (U, M, 3). If ``interpolate``, ``modal`` (3, M, n) receives c q, c q̇, c q̈ at the samples;
+    otherwise only the exact updates run (the state, and so every later sample, is the same either way). The
+    sample loop is innermost and branch-free, over contiguous rows, so that LLVM vectorises it.
+    """
+    omega_squared, damping, scale = mode_constants[0], mode_constants[1], mode_constants[2]
     start, end = np.empty(3), np.empty(3)
-    for realisation in range(n_realisations):
-        for mode in range(n_modes):
+    for mode in range(state.shape[0]):
+        for i in range(3):
+            start[i] = state[mode, i]
+        w2, c, gain_out = omega_squared[mode], damping[mode], scale[mode]
+        first = 0
+        for update in range(update_counts.size):
             for i in range(3):
-                start[i] = state[realisation, mode, i]
-            first = 0
-            for update in range(update_counts.size):
-                for i in range(3):
-                    phi, gain = transitions[update, mode, i], noise_gains[update, mode, i]
-                    e = noise[realisation, update, mode]
-                    end[i] = (phi[0] * start[0] + phi[1] * start[1] + phi[2] * start[2]) + (
-                        gain[0] * e[0] + gain[1] * e[1] + gain[2] * e[2]
-                    )
-                w2, c = omega_squared[mode], damping[mode]
-                start_acceleration = -w2 * start[0] - c * start[1] + start[2]
-                end_acceleration = -w2 * end[0] - c * end[1] + end[2]
+                phi, gain, e = transitions[update, mode, i], noise_gains[update, mode, i], noise[update, mode]
+                end[i] = (phi[0] * start[0] + phi[1] * start[1] + phi[2] * start[2]) + (
+                    gain[0] * e[0] + gain[1] * e[1] + gain[2] * e[2]
+                )
+            if interpolate:
+                x0, x1, f0, y0, y1, f1 = start[0], start[1], start[2], end[0], end[1], end[2]
+                start_acceleration = -w2 * x0 - c * x1 + f0
+                end_acceleration = -w2 * y0 - c * y1 + f1
                 for sample in range(first, first + update_counts[update]):
-                    b = hermite_basis[sample]
-                    q = b[0] * start[0] + b[1] * start[1] + b[2] * end[0] + b[3] * end[1]
-                    q_dot = b[0] * start[1] + b[1] * start_acceleration + b[2] * end[1] + b[3] * end_acceleration
-                    load = b[4] * start[2] + b[5] * end[2]
+                    b0, b1, b2, b3 = (hermite_basis[0, sample], hermite_basis[1, sample], hermite_basis[2, sample],
+                                      hermite_basis[3, sample])
+                    q = b0 * x0 + b1 * x1 + b2 * y0 + b3 * y1
+                    q_dot = b0 * x1 + b1 * start_acceleration + b2 * y1 + b3 * end_acceleration
+                    load = hermite_basis[4, sample] * f0 + hermite_basis[5, sample] * f1
                     q_ddot = -w2 * q - c * q_dot + load
-                    q_out[realisation, sample, mode] = q * scale[mode]
-                    q_dot_out[realisation, sample, mode] = q_dot * scale[mode]
-                    q_ddot_out[realisation, sample, mode] = q_ddot * scale[mode]
-                for i in range(3):
-                    start[i] = end[i]
-                first += update_counts[update]
+                    modal[0, mode, sample] = q * gain_out
+                    modal[1, mode, sample] = q_dot * gain_out
+                    modal[2, mode, sample] = q_ddot * gain_out
             for i in range(3):
-                state[realisation, mode, i] = start[i]
+                start[i] = end[i]
+            first += update_counts[update]
+        for i in range(3):
+            state[mode, i] = start[i]
 
 
 def synthesise_numpy(
@@ -619,45 +637,90 @@ def synthesise_numpy(
 
 
 @numba.njit(cache=True)
-def _synthesise(
-    q, q_dot, q_ddot, arc_position, speed, has_speed, mode_numbers, families, wavenumber, bridge_length, motion,
+def _synthesise_vehicle(
+    modal, arc_position, speed, has_speed, mode_constants, mode_indices, bridge_length, harmonics, sums, motion,
 ):  # pragma: no cover - compiled; checked against synthesise_numpy
-    """Compiled :func:`synthesise_numpy` into ``motion`` (3, N, n, n_axles, 3); sin(jθ), cos(jθ) by recurrence."""
-    n_vehicles, n_samples, n_axles = arc_position.shape
-    shared = q.shape[0] == 1
-    j_max = mode_numbers.max()
-    sines, cosines = np.empty(j_max + 1), np.empty(j_max + 1)
-    for vehicle in range(n_vehicles):
-        realisation = 0 if shared else vehicle
+    """Compiled :func:`synthesise_numpy` for one vehicle into ``motion`` (3, n, n_axles, 3).
+
+    ``modal`` (3, M, n) holds c q, c q̇, c q̈; ``arc_position`` is (n, n_axles); ``speed`` (n,) or (1,) is ṡ.
+    sin(jθ), cos(jθ) come by recurrence from one libm sine and cosine per point; per axle, every loop but
+    those libm calls runs over the samples, contiguous and branch-free. ``harmonics`` (2, j_max + 1, n) and
+    ``sums`` (3, 3, n) are scratch. Points off the deck get exact zeros.
+    """
+    n_samples, n_axles = arc_position.shape
+    wavenumber, mode_numbers, families = mode_constants[3], mode_indices[0], mode_indices[1]
+    sines, cosines = harmonics[0], harmonics[1]
+    speed_stride = 1 if speed.size > 1 else 0
+    for axle in range(n_axles):
         for sample in range(n_samples):
-            s_dot = speed[vehicle, sample]
-            for axle in range(n_axles):
-                for quantity in range(3):
-                    for family in range(3):
-                        motion[quantity, vehicle, sample, axle, family] = 0.0
-                s = arc_position[vehicle, sample, axle]
-                if not (s >= 0.0 and s <= bridge_length):
-                    continue
-                theta = np.pi * s / bridge_length
-                sin_1, cos_1 = np.sin(theta), np.cos(theta)
-                sines[0], cosines[0] = 0.0, 1.0
-                for j in range(1, j_max + 1):  # sin(jθ) = sin((j−1)θ) cos θ + cos((j−1)θ) sin θ
-                    sines[j] = sines[j - 1] * cos_1 + cosines[j - 1] * sin_1
-                    cosines[j] = cosines[j - 1] * cos_1 - sines[j - 1] * sin_1
-                for mode in range(mode_numbers.size):
-                    family = families[mode]
-                    phi = sines[mode_numbers[mode]]
-                    x = q[realisation, sample, mode]
-                    v, a = q_dot[realisation, sample, mode], q_ddot[realisation, sample, mode]
-                    displacement, velocity, acceleration = phi * x, phi * v, phi * a
-                    if has_speed:
-                        k = wavenumber[mode]
-                        slope, curvature = k * cosines[mode_numbers[mode]], -(k * k) * phi
-                        velocity = velocity + s_dot * slope * x
-                        acceleration = acceleration + 2.0 * s_dot * slope * v + s_dot * s_dot * curvature * x
-                    motion[0, vehicle, sample, axle, family] += displacement
-                    motion[1, vehicle, sample, axle, family] += velocity
-                    motion[2, vehicle, sample, axle, family] += acceleration
+            theta = np.pi * arc_position[sample, axle] / bridge_length
+            sines[1, sample], cosines[1, sample] = np.sin(theta), np.cos(theta)
+        for sample in range(n_samples):
+            sines[0, sample], cosines[0, sample] = 0.0, 1.0
+        for j in range(2, sines.shape[0]):  # sin(jθ) = sin((j−1)θ) cos θ + cos((j−1)θ) sin θ
+            for sample in range(n_samples):
+                sines[j, sample] = sines[j - 1, sample] * cosines[1, sample] + cosines[j - 1, sample] * sines[1, sample]
+                cosines[j, sample] = (cosines[j - 1, sample] * cosines[1, sample]
+                                      - sines[j - 1, sample] * sines[1, sample])
+        sums[:] = 0.0
+        for mode in range(mode_numbers.size):
+            family, number, k = families[mode], mode_numbers[mode], wavenumber[mode]
+            for sample in range(n_samples):
+                phi = sines[number, sample]
+                x, v, a = modal[0, mode, sample], modal[1, mode, sample], modal[2, mode, sample]
+                displacement, velocity, acceleration = phi * x, phi * v, phi * a
+                if has_speed:
+                    s_dot = speed[sample * speed_stride]
+                    slope, curvature = k * cosines[number, sample], -(k * k) * phi
+                    velocity = velocity + s_dot * slope * x
+                    acceleration = acceleration + 2.0 * s_dot * slope * v + s_dot * s_dot * curvature * x
+                sums[0, family, sample] += displacement
+                sums[1, family, sample] += velocity
+                sums[2, family, sample] += acceleration
+        for quantity in range(3):
+            for family in range(3):
+                for sample in range(n_samples):
+                    s = arc_position[sample, axle]
+                    on_deck = s >= 0.0 and s <= bridge_length
+                    motion[quantity, sample, axle, family] = sums[quantity, family, sample] if on_deck else 0.0
+
+
+@numba.njit(cache=True)
+def _deck_step(
+    state, noise, update_counts, transitions, noise_gains, hermite_basis, mode_constants, mode_indices,
+    arc_position, speed, has_speed, bridge_length, motion,
+):  # pragma: no cover - compiled; its parts are checked against the numpy references
+    """One :meth:`DeckMotionGenerator.step` for all realisations and vehicles into ``motion`` (3, N, n, n_axles, 3).
+
+    R = ``state.shape[0]`` is 1 (shared: one realisation for all vehicles) or N. A realisation is interpolated
+    and synthesised only if one of its vehicles has an axle on the deck [0, L_b] during the call; otherwise its
+    state makes the exact updates alone and its vehicles' motion is zero. Each vehicle's work reads only its
+    own realisation, positions and speeds, so its result does not depend on N or its place in the batch.
+    """
+    n_vehicles, n_samples = arc_position.shape[0], arc_position.shape[1]
+    shared = state.shape[0] == 1 and n_vehicles > 1
+    modal = np.empty((3, state.shape[1], n_samples))
+    harmonics = np.empty((2, mode_indices[0].max() + 1, n_samples))
+    sums = np.empty((3, 3, n_samples))
+    on_deck = np.empty(n_vehicles, dtype=np.bool_)
+    for vehicle in range(n_vehicles):
+        on_deck[vehicle] = False
+        for point in arc_position[vehicle].flat:
+            if point >= 0.0 and point <= bridge_length:
+                on_deck[vehicle] = True
+                break
+    if shared:
+        _advance_realisation(state[0], noise[0], update_counts, transitions, noise_gains, hermite_basis,
+                             mode_constants, on_deck.any(), modal)
+    for vehicle in range(n_vehicles):
+        if not shared:
+            _advance_realisation(state[vehicle], noise[vehicle], update_counts, transitions, noise_gains,
+                                 hermite_basis, mode_constants, on_deck[vehicle], modal)
+        if on_deck[vehicle]:
+            _synthesise_vehicle(modal, arc_position[vehicle], speed[vehicle], has_speed, mode_constants,
+                                mode_indices, bridge_length, harmonics, sums, motion[:, vehicle])
+        else:
+            motion[:, vehicle] = 0.0
 
 
 def _psd_sqrt(matrices: np.ndarray) -> np.ndarray:

@@ -7,8 +7,8 @@ from kinetosis.envs.world.bridge import (
     BridgeConfig,
     DeckMotionGenerator,
     ModeFamily,
-    _advance_modes,
-    _synthesise,
+    _advance_realisation,
+    _synthesise_vehicle,
     advance_modes_numpy,
     deck_motion_spectra,
     load_bridge,
@@ -194,31 +194,102 @@ def test_each_vehicle_sees_the_same_deck_motion_to_the_bit_whatever_the_batch():
     assert np.array_equal(shared[:, :, 0], run_deck([0], shared=True)[:, :, 0])
 
 
+def test_a_vehicle_sees_the_same_bits_at_n_1_7_and_37_wherever_it_sits_and_whoever_is_off_the_deck():
+    """Vehicle 0 (seed 100, on the deck) in batches of 1, 7 and 37 at positions 0, 3, 6 and 36; the others,
+    seeded by their batch slot, are partly on and partly off the deck (off-deck realisations skip the interpolation)."""
+    n_samples, dt, speed = 20, 0.005, 18.0
+
+    def vehicle_zero_motion(n_vehicles, slot):
+        seeds = [100 if index == slot else 500 + index for index in range(n_vehicles)]
+        deck = DeckMotionGenerator(BRIDGE, STORM, n_vehicles, dt, seeds)
+        start = np.where(np.arange(n_vehicles) % 2 == 0, -1.0, 4000.0)
+        start[slot] = 2000.0
+        calls = []
+        for call in range(3):
+            front = start[:, None] + speed * dt * (call * n_samples + np.arange(n_samples))
+            front[start < 0] = -1.0
+            motion = deck.step(np.stack([front, front - 8.375], axis=-1), along_deck_speed=np.full(n_vehicles, speed))
+            calls.append(np.stack([motion.displacement[slot], motion.velocity[slot], motion.acceleration[slot]]))
+        return np.stack(calls), deck._state[slot]
+
+    alone, alone_state = vehicle_zero_motion(1, 0)
+    assert np.abs(alone[:, 0, :, :, 1]).min() > 0
+    for n_vehicles, slot in ((7, 0), (7, 3), (37, 6), (37, 36)):
+        batch, batch_state = vehicle_zero_motion(n_vehicles, slot)
+        assert np.array_equal(batch, alone) and np.array_equal(batch_state, alone_state), (n_vehicles, slot)
+
+
 def test_compiled_modal_update_and_synthesis_equal_the_numpy_references():
     n_realisations, n_samples = 5, 47  # 47 samples at 0.05 s: updates of 2 samples and a remainder of 1
     deck = DeckMotionGenerator(BRIDGE, STORM, n_realisations, 0.05, list(range(n_realisations)))
     schedule = deck._schedule(n_samples)
     assert schedule.update_counts.tolist() == [deck.samples_per_update] * (n_samples // 2) + [1]
     rng = np.random.default_rng(0)
-    state = rng.standard_normal((n_realisations, deck.modes.number.size, 3))
-    noise = rng.standard_normal((n_realisations, schedule.update_counts.size, deck.modes.number.size, 3))
-    omega_squared = deck.modes.angular_frequency**2
-    damping = 2.0 * deck.modes.damping_ratio * deck.modes.angular_frequency
-    expected = advance_modes_numpy(state.copy(), noise, schedule, omega_squared, damping, deck._scale)
-    compiled = [np.empty((n_realisations, n_samples, deck.modes.number.size)) for _ in range(3)]
-    _advance_modes(state, noise, schedule.update_counts, schedule.transitions, schedule.noise_gains,
-                   schedule.hermite_basis, omega_squared, damping, deck._scale, *compiled)
+    n_modes = deck.modes.number.size
+    state = rng.standard_normal((n_realisations, n_modes, 3))
+    noise = rng.standard_normal((n_realisations, schedule.update_counts.size, n_modes, 3))
+    omega_squared, damping, scale, _ = deck._mode_constants
+    assert np.array_equal(omega_squared, deck.modes.angular_frequency**2)
+    expected = advance_modes_numpy(state.copy(), noise, schedule, omega_squared, damping, scale)
+    modal = np.empty((n_realisations, 3, n_modes, n_samples))
+    skipped_state = state.copy()
+    for realisation in range(n_realisations):
+        args = (noise[realisation], schedule.update_counts, schedule.transitions, schedule.noise_gains,
+                schedule.hermite_basis, deck._mode_constants)
+        _advance_realisation(state[realisation], *args, True, modal[realisation])
+        _advance_realisation(skipped_state[realisation], *args, False, np.empty((3, n_modes, n_samples)))
+    compiled = [modal[:, quantity].transpose(0, 2, 1) for quantity in range(3)]  # (R, n, M)
     for got, want in zip([*compiled, state], expected, strict=True):
         assert np.array_equal(got, want)
+    assert np.array_equal(skipped_state, state)  # skipping the interpolation leaves the state's bits
 
     positions = rng.uniform(-100.0, LENGTH + 100.0, (n_realisations, n_samples, 2))
     positions[0, :3, 0] = [0.0, LENGTH, 2500.0]
     speed = rng.uniform(5.0, 30.0, (n_realisations, n_samples))
+    harmonics = np.empty((2, deck.modes.number.max() + 1, n_samples))
+    sums = np.empty((3, 3, n_samples))
     for along_deck_speed in (speed, None):
-        for q_set in (compiled, [x[:1] for x in compiled]):  # independent and shared realisations
+        for shared in (False, True):
+            q_set = [x[:1] for x in compiled] if shared else compiled
             want = synthesise_numpy(*q_set, deck.modes, positions, LENGTH, along_deck_speed)
             got = np.empty_like(want)
-            _synthesise(*q_set, positions, speed, along_deck_speed is not None, deck._mode_numbers,
-                        deck._families, deck._wavenumber, LENGTH, got)
+            for vehicle in range(n_realisations):
+                _synthesise_vehicle(modal[0 if shared else vehicle], positions[vehicle], speed[vehicle],
+                                    along_deck_speed is not None, deck._mode_constants, deck._mode_indices, LENGTH,
+                                    harmonics, sums, got[:, vehicle])
             # sin/cos of numpy (SIMD) and of the compiled libm call may differ in the last bit
             np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-15 * np.abs(want).max())
+            assert np.all(got[:, positions < 0] == 0) and np.all(got[:, positions > LENGTH] == 0)
+
+
+def test_generator_step_equals_the_numpy_references_for_vehicles_on_and_off_the_deck():
+    """The whole step (one compiled call, off-deck vehicles skipped) against the references on the same draws."""
+    n_vehicles, n_samples, dt = 6, 20, 0.005
+    seeds = [31 + vehicle for vehicle in range(n_vehicles)]
+    deck = DeckMotionGenerator(BRIDGE, STORM, n_vehicles, dt, seeds)
+    reference = DeckMotionGenerator(BRIDGE, STORM, n_vehicles, dt, seeds)
+    speed = np.linspace(10.0, 25.0, n_vehicles)
+    start = np.array([-1.0, 1200.0, -1.0, 4999.0, 3000.0, -1.0])  # vehicle 3's front axle leaves in call 0
+    state = reference._state.copy()
+    omega_squared, damping, scale, _ = reference._mode_constants
+    for call in range(3):
+        front = start[:, None] + speed[:, None] * dt * (call * n_samples + np.arange(n_samples))
+        front[start < 0] = -1.0
+        axles = np.stack([front, np.where(start[:, None] < 0, -1.0, front - 8.375)], axis=-1)
+        motion = deck.step(axles, along_deck_speed=speed)
+        schedule = reference._schedule(n_samples)
+        noise = reference._normals.draw(schedule.noise_shape)
+        *modal, state = advance_modes_numpy(state, noise, schedule, omega_squared, damping, scale)
+        want = synthesise_numpy(*modal, reference.modes, axles, LENGTH, np.broadcast_to(speed[:, None], front.shape))
+        got = np.stack([motion.displacement, motion.velocity, motion.acceleration])
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-15 * np.abs(want).max())
+        assert np.array_equal(deck._state, state)
+        assert np.all(got[:, start < 0] == 0)
+        vertical = got[0, 3, :, :, 1]  # (n, axles)
+        assert np.array_equal(vertical[:, 0] == 0, axles[3, :, 0] > LENGTH) and np.all(vertical[:, 1] != 0)
+
+
+def test_bad_along_deck_speed_shape_names_the_argument():
+    deck = DeckMotionGenerator(BRIDGE, STORM, 2, 0.005, 0)
+    with pytest.raises(ValueError, match=r"along_deck_speed must have shape \(N=2,\) or \(N, n_samples=20\)"):
+        deck.step(np.full((2, 20, 1), 100.0), along_deck_speed=np.ones(3))
