@@ -55,9 +55,10 @@ model itself stays linear (the tyre spring is not released), so lift-off is repo
 
 Frames and signs follow :mod:`.protocol`. The state array is (N, 19), columns :data:`STATE_NAMES`;
 the outputs describe the end of the substep.
-``CarModel.substep`` / ``substeps`` run one numba-compiled kernel (loops over time and vehicles
-inside), ``reference_substep`` / ``reference_substeps`` the same equations in batched numpy;
-tests show that they agree.
+``CarModel.substep`` / ``substeps`` run one numba-compiled kernel (blocks of 16 cars, each block
+through all substeps, with the innermost loops over the cars of the block so that they run as SIMD
+lanes), ``reference_substep`` / ``reference_substeps`` the same equations in batched numpy; tests
+show that they agree, and that a car's results are the same bits wherever it sits in a batch of any size.
 """
 
 from __future__ import annotations
@@ -72,7 +73,7 @@ from kinetosis.envs.config import FrozenModel, load_yaml, resolve_config, tagged
 from kinetosis.envs.vehicles.discretise import discretise_zoh
 from kinetosis.envs.vehicles.multibody import Body, Element, LinearSystem, assemble
 from kinetosis.envs.vehicles.protocol import ChassisInputs, ChassisOutputs
-from kinetosis.envs.vehicles.tyres import brush_lateral_force, brush_lateral_force_scalar
+from kinetosis.envs.vehicles.tyres import brush_lateral_force
 from numba import njit
 from pydantic import Field, PositiveFloat, model_validator
 
@@ -543,157 +544,255 @@ def _reference_step(model: CarModel, state: np.ndarray, inputs: ChassisInputs, d
 
 
 # ---------------------------------------------------------------------------------------------
-# numba kernel: the same equations, scalar code, loops over time and vehicles
+# numba kernel: the same equations in lane blocks of _LANES cars, innermost loops over the lanes
 # ---------------------------------------------------------------------------------------------
+# Work arrays are (rows, _LANES): each row is contiguous over the lanes, so a loop over the lanes with no calls
+# and selects instead of branches is vectorised by LLVM. SIMD lanes round each +, −, ×, ÷ and √ as scalar code
+# does (no fastmath, so no contraction into FMA), and the libm calls (cos, sin, tanh, arctan, tan) run one lane
+# at a time in loops of their own, so a car gets the same bits whatever N is and wherever it sits in the batch;
+# the last block of N mod _LANES cars runs the same loops with a shorter lane count.
+_LANES = 16
+_N_RIDE_STATES = 2 * len(RIDE_COORDINATES)
+_RIDE_U = _N_RIDE_STATES + _N_RIDE_INPUTS  # rows of the ride block: ride state (14), then the inputs w (11)
+# Rows of the drive block: this substep's inputs and the libm results that the vectorised loops read.
+_COS_STEER, _SIN_STEER, _SIN_GRADE, _FORCE_FRONT, _FORCE_REAR, _GROUND_VY, _ROLLING_SHARE, _N_DRIVE_ROWS = range(8)
+# Rows of the tyre block: loads F_z (4), longitudinal forces F_x (4), friction left μ_y (4), then scalars.
+_LOADS, _FX, _FRICTION = 0, 4, 8
+_FRONT_FORWARD, _OTHER_X, _TAN_FRONT, _TAN_REAR, _N_TYRE_ROWS = range(12, 17)
+_AERO = 0  # rows of the aero block: the contract's aero loads (6)
 
 
-@njit(cache=True)
-def _wheel_loads_scalar(p, static, specific_ax, accel_y, aero_y, ride, road_z, out):
-    wheelbase = p[P_LF] + p[P_LR]
-    link_force = p[P_SPRUNG] * accel_y - aero_y
-    lateral_front = (link_force * p[P_LR] / wheelbase * p[P_HRC_F] + p[P_UNSPRUNG_F] * accel_y * p[P_RW]) / p[P_TF]
-    lateral_rear = (link_force * p[P_LF] / wheelbase * p[P_HRC_R] + p[P_UNSPRUNG_R] * accel_y * p[P_RW]) / p[P_TR]
-    longitudinal = 0.5 * (p[P_UNSPRUNG_F] + p[P_UNSPRUNG_R]) * specific_ax * p[P_RW] / wheelbase
-    out[0] = static[0] + (-lateral_front - longitudinal) + p[P_KT] * (road_z[0] - ride[3])
-    out[1] = static[1] + (lateral_front - longitudinal) + p[P_KT] * (road_z[1] - ride[4])
-    out[2] = static[2] + (-lateral_rear + longitudinal) + p[P_KT] * (road_z[2] - ride[5])
-    out[3] = static[3] + (lateral_rear + longitudinal) + p[P_KT] * (road_z[3] - ride[6])
+@njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
+def _brush_force_select(tan_slip, vertical_load, cornering_stiffness, friction):
+    """:func:`~.tyres.brush_lateral_force_scalar` from σ = tan α as selects, so that a loop over lanes vectorises.
 
-
-@njit(cache=True)
-def _slip_angles_scalar(p, speed, lateral_velocity, yaw_rate, steer, ground_vy):
-    relative_vy = lateral_velocity - ground_vy
-    front_lateral = relative_vy + p[P_LF] * yaw_rate
-    cos_steer, sin_steer = np.cos(steer), np.sin(steer)
-    wheel_forward = max(speed * cos_steer + front_lateral * sin_steer, p[P_LOW_SPEED])
-    wheel_lateral = front_lateral * cos_steer - speed * sin_steer
-    front = -np.arctan(wheel_lateral / wheel_forward)
-    rear = -np.arctan((relative_vy - p[P_LR] * yaw_rate) / max(speed, p[P_LOW_SPEED]))
-    return front, rear, wheel_forward
-
-
-@njit(cache=True)
-def _vehicle_step(state_row, steer, axle_force, road_z, road_zdot, ground_vy, aero, grade, dt, p, static,
-          matrices, out, loads, wheel_fx, wheel_fy, ride_inputs, new_ride):
-    """One vehicle, one substep: updates ``state_row`` in place and writes :data:`OUTPUT_COLUMNS` into ``out``.
-
-    ``matrices`` is [[Φ, Γ], [heave, roll, pitch rows of A, B]] (17, 25); the last five arguments are scratch.
+    The scalar function's operations in its order (the same bits for F_z > 0); a lifted tyre (F_z ≤ 0) evaluates
+    the formula at F_z = 1 N, which cannot divide by zero, and selects 0.
     """
-    n_ride = 2 * len(RIDE_COORDINATES)
-    n_inputs = _N_RIDE_INPUTS
+    lifted = vertical_load <= 0.0
+    force_limit = friction * (1.0 if lifted else vertical_load)
+    theta_sigma = cornering_stiffness * tan_slip / (3.0 * force_limit)  # θσ, θ = C_α / (3 μ F_z)
+    magnitude = abs(theta_sigma)
+    sliding = force_limit if tan_slip > 0.0 else -force_limit  # full sliding: |σ| ≥ 1/θ
+    # Pacejka brush model, parabolic pressure: F_y = 3 μ F_z θσ (1 − |θσ| + (θσ)²/3)
+    adhesion = 3.0 * force_limit * theta_sigma * (1.0 - magnitude + theta_sigma * theta_sigma / 3.0)
+    force = sliding if magnitude >= 1.0 else adhesion
+    return 0.0 if lifted else force
+
+
+@njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
+def _wheel_loads_lanes(p, static, motion, ride, drive, aero, loads, lanes):
+    """Lane form of :func:`_wheel_loads_numpy` from the accelerations in ``motion[3:5]`` and the wheel heaves in
+    ``ride[3:7]``, the road in ``ride[14:18]``; writes F_z [N] into ``loads`` (4, lanes), same operation order."""
+    wheelbase = p[P_LF] + p[P_LR]
+    sprung, lr, lf, hrc_f, hrc_r = p[P_SPRUNG], p[P_LR], p[P_LF], p[P_HRC_F], p[P_HRC_R]
+    unsprung_f, unsprung_r, wheel_radius, track_f, track_r = p[P_UNSPRUNG_F], p[P_UNSPRUNG_R], p[P_RW], p[P_TF], p[P_TR]
+    half_unsprung, tyre = 0.5 * (p[P_UNSPRUNG_F] + p[P_UNSPRUNG_R]), p[P_KT]
+    static_0, static_1, static_2, static_3 = static[0], static[1], static[2], static[3]
+    road = _N_RIDE_STATES
+    for lane in range(lanes):
+        accel_y = motion[4, lane]
+        specific_ax = motion[3, lane] + GRAVITY * drive[_SIN_GRADE, lane]
+        link_force = sprung * accel_y - aero[1, lane]  # lateral force through the roll centres [N]
+        lateral_front = (link_force * lr / wheelbase * hrc_f + unsprung_f * accel_y * wheel_radius) / track_f
+        lateral_rear = (link_force * lf / wheelbase * hrc_r + unsprung_r * accel_y * wheel_radius) / track_r
+        longitudinal = half_unsprung * specific_ax * wheel_radius / wheelbase  # per wheel
+        loads[_LOADS, lane] = static_0 + (-lateral_front - longitudinal) + tyre * (ride[road, lane] - ride[3, lane])
+        loads[_LOADS + 1, lane] = static_1 + (lateral_front - longitudinal) + tyre * (
+            ride[road + 1, lane] - ride[4, lane])
+        loads[_LOADS + 2, lane] = static_2 + (-lateral_rear + longitudinal) + tyre * (
+            ride[road + 2, lane] - ride[5, lane])
+        loads[_LOADS + 3, lane] = static_3 + (lateral_rear + longitudinal) + tyre * (
+            ride[road + 3, lane] - ride[6, lane])
+
+
+@njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
+def _gain_product_lanes(matrices, first_row, n_rows, ride, product, lanes):
+    """product[r, l] = Σ_j matrices[first_row + r, j] ride[j, l], j = 0 .. 24 in order (a plain loop's bits).
+
+    One pass over the lanes per row, the sum over j unrolled inside it: passes of a few columns each would keep
+    the sums in memory, whose per-pass set-up makes a single car slower than scalar code.
+    """
+    for r in range(n_rows):
+        row = first_row + r
+        for lane in range(lanes):
+            total = 0.0
+            for j in range(_RIDE_U):
+                total += matrices[row, j] * ride[j, lane]
+            product[r, lane] = total
+
+
+@njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
+def _car_block(state, first, lanes, steer, axle_force, road_z, road_zdot, ground_vy, aero_in, grade, dt, p, static,
+               matrices, out, motion, ride, drive, aero, tyre, product, outputs):
+    """All substeps of cars ``first`` .. ``first + lanes − 1`` (``lanes`` ≤ _LANES): the equations of
+    :func:`_reference_step`, lane by lane. ``motion`` (5, _LANES) carries v_x, v_y, ω_z, a_x, a_y between substeps
+    and ``ride`` (25, _LANES) the ride state over the ride inputs w; the other blocks after ``out`` are scratch.
+    """
+    n_steps = steer.shape[1]
     mass, mu = p[P_MASS], p[P_MU]
-    ride = state_row[_RIDE:]  # read before the state row is overwritten at the end
-    sin_grade = grade / np.sqrt(1.0 + grade * grade)
-    speed, vy, yaw_rate, ax_last, ay_last = state_row[0], state_row[1], state_row[2], state_row[3], state_row[4]
+    lf, lr, yaw_inertia, low_speed = p[P_LF], p[P_LR], p[P_IZ], p[P_LOW_SPEED]
+    lf_squared, lr_squared = p[P_LF] ** 2, p[P_LR] ** 2
+    per_load_front, per_load_rear, drag, rolling = p[P_CA_FRONT], p[P_CA_REAR], p[P_DRAG], p[P_CRR]
+    adhesion_limit, weight = 0.99 * mu, mass * GRAVITY
+    lever_roll, sprung, cog_height = p[P_HS] - p[P_HRC], p[P_SPRUNG], p[P_HS]
+    road = _N_RIDE_STATES
+    for lane in range(lanes):
+        for c in range(5):
+            motion[c, lane] = state[first + lane, c]
+        for j in range(_N_RIDE_STATES):
+            ride[j, lane] = state[first + lane, _RIDE + j]
+    for k in range(n_steps):
+        for lane in range(lanes):  # gather this substep's inputs, with the libm calls on them and on v_x
+            i = first + lane
+            for w in range(4):
+                ride[road + w, lane] = road_z[i, k, w]
+                ride[road + 4 + w, lane] = road_zdot[i, k, w]
+            for c in range(6):
+                aero[_AERO + c, lane] = aero_in[i, k, c]
+            drive[_COS_STEER, lane] = np.cos(steer[i, k])
+            drive[_SIN_STEER, lane] = np.sin(steer[i, k])
+            drive[_SIN_GRADE, lane] = grade[i, k] / np.sqrt(1.0 + grade[i, k] * grade[i, k])
+            drive[_FORCE_FRONT, lane] = axle_force[i, k, 0]
+            drive[_FORCE_REAR, lane] = axle_force[i, k, 1]
+            drive[_GROUND_VY, lane] = ground_vy[i, k]
+            drive[_ROLLING_SHARE, lane] = np.tanh(motion[0, lane] / 0.1)
+        _wheel_loads_lanes(p, static, motion, ride, drive, aero, tyre, lanes)
+        for lane in range(lanes):  # longitudinal forces, brakes that hold, friction ellipse, slip kinematics
+            speed, vy, yaw_rate = motion[0, lane], motion[1, lane], motion[2, lane]
+            cos_steer, sin_steer = drive[_COS_STEER, lane], drive[_SIN_STEER, lane]
+            carried_0, carried_1 = max(tyre[_LOADS, lane], 0.0), max(tyre[_LOADS + 1, lane], 0.0)
+            carried_2, carried_3 = max(tyre[_LOADS + 2, lane], 0.0), max(tyre[_LOADS + 3, lane], 0.0)
+            half_front, half_rear = 0.5 * drive[_FORCE_FRONT, lane], 0.5 * drive[_FORCE_REAR, lane]
+            limit_0, limit_1 = adhesion_limit * carried_0, adhesion_limit * carried_1
+            limit_2, limit_3 = adhesion_limit * carried_2, adhesion_limit * carried_3
+            fx_0, fx_1 = min(max(half_front, -limit_0), limit_0), min(max(half_front, -limit_1), limit_1)
+            fx_2, fx_3 = min(max(half_rear, -limit_2), limit_2), min(max(half_rear, -limit_3), limit_3)
+            carried_sum = (((0.0 + carried_0) + carried_1) + carried_2) + carried_3
+            resistance = drag * speed**2 + rolling * carried_sum * drive[_ROLLING_SHARE, lane]
+            other_x = aero[_AERO, lane] - resistance - weight * drive[_SIN_GRADE, lane]
+            tyre_x = (fx_0 + fx_1) * cos_steer + fx_2 + fx_3
+            # Brakes hold a car at rest but never drive it backwards: scale them to the force that just stops it.
+            holding = -mass * (speed / dt + vy * yaw_rate) - other_x
+            stopping = (speed + dt * ((tyre_x + other_x) / mass + vy * yaw_rate) < 0.0) & (tyre_x < 0.0)
+            scale = min(max(holding / tyre_x, 0.0), 1.0) if stopping else 1.0
+            fx_0, fx_1, fx_2, fx_3 = fx_0 * scale, fx_1 * scale, fx_2 * scale, fx_3 * scale
+            tyre[_FX, lane], tyre[_FX + 1, lane], tyre[_FX + 2, lane], tyre[_FX + 3, lane] = fx_0, fx_1, fx_2, fx_3
+            usage_0, usage_1 = abs(fx_0) / max(mu * carried_0, 1e-9), abs(fx_1) / max(mu * carried_1, 1e-9)
+            usage_2, usage_3 = abs(fx_2) / max(mu * carried_2, 1e-9), abs(fx_3) / max(mu * carried_3, 1e-9)
+            tyre[_FRICTION, lane] = mu * np.sqrt(1.0 - usage_0 * usage_0)  # friction ellipse
+            tyre[_FRICTION + 1, lane] = mu * np.sqrt(1.0 - usage_1 * usage_1)
+            tyre[_FRICTION + 2, lane] = mu * np.sqrt(1.0 - usage_2 * usage_2)
+            tyre[_FRICTION + 3, lane] = mu * np.sqrt(1.0 - usage_3 * usage_3)
+            tyre[_OTHER_X, lane] = other_x
+            relative_vy = vy - drive[_GROUND_VY, lane]  # slip kinematics as in _slip_angles_numpy
+            front_lateral = relative_vy + lf * yaw_rate
+            front_forward = max(speed * cos_steer + front_lateral * sin_steer, low_speed)
+            tyre[_FRONT_FORWARD, lane] = front_forward
+            tyre[_TAN_FRONT, lane] = (front_lateral * cos_steer - speed * sin_steer) / front_forward
+            tyre[_TAN_REAR, lane] = (relative_vy - lr * yaw_rate) / max(speed, low_speed)
+        for lane in range(lanes):  # libm calls: σ = tan α of the slip angles α = −arctan(...)
+            tyre[_TAN_FRONT, lane] = np.tan(-np.arctan(tyre[_TAN_FRONT, lane]))
+            tyre[_TAN_REAR, lane] = np.tan(-np.arctan(tyre[_TAN_REAR, lane]))
+        for lane in range(lanes):  # brush tyres, body forces, v_x explicit, (v_y, ω_z) linearly implicit
+            speed, vy, yaw_rate = motion[0, lane], motion[1, lane], motion[2, lane]
+            cos_steer, sin_steer = drive[_COS_STEER, lane], drive[_SIN_STEER, lane]
+            load_0, load_1, load_2, load_3 = (tyre[_LOADS, lane], tyre[_LOADS + 1, lane], tyre[_LOADS + 2, lane],
+                                              tyre[_LOADS + 3, lane])
+            carried_0, carried_1, carried_2, carried_3 = max(load_0, 0.0), max(load_1, 0.0), max(load_2, 0.0), max(
+                load_3, 0.0)
+            tan_front, tan_rear = tyre[_TAN_FRONT, lane], tyre[_TAN_REAR, lane]
+            fy_front = (_brush_force_select(tan_front, load_0, per_load_front * max(carried_0, 1.0),
+                                            tyre[_FRICTION, lane])
+                        + _brush_force_select(tan_front, load_1, per_load_front * max(carried_1, 1.0),
+                                              tyre[_FRICTION + 1, lane]))
+            fy_rear = (_brush_force_select(tan_rear, load_2, per_load_rear * max(carried_2, 1.0),
+                                           tyre[_FRICTION + 2, lane])
+                       + _brush_force_select(tan_rear, load_3, per_load_rear * max(carried_3, 1.0),
+                                             tyre[_FRICTION + 3, lane]))
+            fx_front = tyre[_FX, lane] + tyre[_FX + 1, lane]
+            fx_rear = tyre[_FX + 2, lane] + tyre[_FX + 3, lane]
+            force_x = fx_front * cos_steer - fy_front * sin_steer + fx_rear + tyre[_OTHER_X, lane]
+            front_lateral_force = fx_front * sin_steer + fy_front * cos_steer
+            force_y = front_lateral_force + fy_rear + aero[_AERO + 1, lane]
+            moment_z = lf * front_lateral_force - lr * fy_rear + aero[_AERO + 5, lane]
+            new_speed = max(speed + dt * (force_x / mass + vy * yaw_rate), 0.0)
+            # Linearly implicit Euler for (v_y, ω_z): (I − dt J) Δ = dt f, J from the linear tyres C_α = c_α F_z.
+            stiffness_front = per_load_front * (carried_0 + carried_1) * cos_steer / tyre[_FRONT_FORWARD, lane]
+            stiffness_rear = per_load_rear * (carried_2 + carried_3) / max(speed, low_speed)
+            j11 = -(stiffness_front + stiffness_rear) / mass
+            j12 = (-lf * stiffness_front + lr * stiffness_rear) / mass - speed
+            j21 = (-lf * stiffness_front + lr * stiffness_rear) / yaw_inertia
+            j22 = -(lf_squared * stiffness_front + lr_squared * stiffness_rear) / yaw_inertia
+            rhs_y = dt * (force_y / mass - speed * yaw_rate)
+            rhs_r = dt * (moment_z / yaw_inertia)
+            a11, a12, a21, a22 = 1.0 - dt * j11, -dt * j12, -dt * j21, 1.0 - dt * j22
+            determinant = a11 * a22 - a12 * a21
+            delta_vy = (a22 * rhs_y - a12 * rhs_r) / determinant
+            delta_r = (a11 * rhs_r - a21 * rhs_y) / determinant
+            new_vy, new_yaw_rate = vy + delta_vy, yaw_rate + delta_r
+            accel_x = (new_speed - speed) / dt - vy * yaw_rate
+            accel_y = delta_vy / dt + new_speed * new_yaw_rate
+            motion[0, lane], motion[1, lane], motion[2, lane] = new_speed, new_vy, new_yaw_rate
+            motion[3, lane], motion[4, lane] = accel_x, accel_y
+            outputs[11, lane] = delta_r / dt
+            ride[road + 8, lane] = aero[_AERO + 2, lane]  # heave force, roll and pitch moments on the body
+            ride[road + 9, lane] = lever_roll * (sprung * accel_y - aero[_AERO + 1, lane]) + aero[_AERO + 3, lane]
+            ride[road + 10, lane] = cog_height * (aero[_AERO, lane] - sprung * (
+                accel_x + GRAVITY * drive[_SIN_GRADE, lane])) + aero[_AERO + 4, lane]
+        _gain_product_lanes(matrices, 0, _N_RIDE_STATES, ride, product, lanes)  # exact ride step Φ x + Γ w
+        for j in range(_N_RIDE_STATES):
+            for lane in range(lanes):
+                ride[j, lane] = product[j, lane]
+        _gain_product_lanes(matrices, _N_RIDE_STATES, 3, ride, outputs, lanes)  # heave, roll, pitch rows of A x + B w
+        _wheel_loads_lanes(p, static, motion, ride, drive, aero, tyre, lanes)
+        for lane in range(lanes):  # slip kinematics at the end of the substep (arctan in the scatter loop)
+            relative_vy = motion[1, lane] - drive[_GROUND_VY, lane]
+            front_lateral = relative_vy + lf * motion[2, lane]
+            cos_steer, sin_steer = drive[_COS_STEER, lane], drive[_SIN_STEER, lane]
+            front_forward = max(motion[0, lane] * cos_steer + front_lateral * sin_steer, low_speed)
+            tyre[_TAN_FRONT, lane] = (front_lateral * cos_steer - motion[0, lane] * sin_steer) / front_forward
+            tyre[_TAN_REAR, lane] = (relative_vy - lr * motion[2, lane]) / max(motion[0, lane], low_speed)
+        for lane in range(lanes):  # scatter the packed outputs
+            i = first + lane
+            out[i, k, 0], out[i, k, 1], out[i, k, 2] = motion[0, lane], motion[1, lane], motion[2, lane]
+            out[i, k, 3], out[i, k, 4], out[i, k, 5] = motion[3, lane], motion[4, lane], outputs[0, lane]  # accel_cog
+            out[i, k, 6], out[i, k, 7], out[i, k, 8] = ride[8, lane], ride[9, lane], motion[2, lane]  # angular vel.
+            out[i, k, 9], out[i, k, 10], out[i, k, 11] = outputs[1, lane], outputs[2, lane], outputs[11, lane]
+            out[i, k, 12], out[i, k, 13] = ride[1, lane], ride[2, lane]  # roll, pitch
+            for w in range(4):
+                out[i, k, _OUT_LOADS + w] = tyre[_LOADS + w, lane]
+            out[i, k, 18] = -np.arctan(tyre[_TAN_FRONT, lane])  # slip angles
+            out[i, k, 19] = -np.arctan(tyre[_TAN_REAR, lane])
+    for lane in range(lanes):
+        for c in range(5):
+            state[first + lane, c] = motion[c, lane]
+        for j in range(_N_RIDE_STATES):
+            state[first + lane, _RIDE + j] = ride[j, lane]
 
-    _wheel_loads_scalar(p, static, ax_last + GRAVITY * sin_grade, ay_last, aero[1], ride, road_z, loads)
-    front_slip, rear_slip, front_forward = _slip_angles_scalar(p, speed, vy, yaw_rate, steer,
-                                                               ground_vy)
-    cos_steer, sin_steer = np.cos(steer), np.sin(steer)
-    carried_sum = 0.0
-    for w in range(4):
-        carried = max(loads[w], 0.0)
-        carried_sum += carried
-        limit = 0.99 * mu * carried
-        wheel_fx[w] = min(max(0.5 * axle_force[w // 2], -limit), limit)
-    resistance = p[P_DRAG] * speed**2 + p[P_CRR] * carried_sum * np.tanh(speed / 0.1)
-    other_x = aero[0] - resistance - mass * GRAVITY * sin_grade
-    tyre_x = (wheel_fx[0] + wheel_fx[1]) * cos_steer + wheel_fx[2] + wheel_fx[3]
-    holding = -mass * (speed / dt + vy * yaw_rate) - other_x
-    if speed + dt * ((tyre_x + other_x) / mass + vy * yaw_rate) < 0.0 and tyre_x < 0.0:
-        scale = min(max(holding / tyre_x, 0.0), 1.0)
-        for w in range(4):
-            wheel_fx[w] = wheel_fx[w] * scale
-    for w in range(4):
-        carried = max(loads[w], 0.0)
-        usage = abs(wheel_fx[w]) / max(mu * carried, 1e-9)
-        slip = front_slip if w < 2 else rear_slip
-        per_load = p[P_CA_FRONT] if w < 2 else p[P_CA_REAR]
-        wheel_fy[w] = brush_lateral_force_scalar(slip, loads[w], per_load * max(carried, 1.0),
-                                                 mu * np.sqrt(1.0 - usage * usage))
-    fx_front, fx_rear = wheel_fx[0] + wheel_fx[1], wheel_fx[2] + wheel_fx[3]
-    fy_front, fy_rear = wheel_fy[0] + wheel_fy[1], wheel_fy[2] + wheel_fy[3]
-    force_x = fx_front * cos_steer - fy_front * sin_steer + fx_rear + other_x
-    front_lateral_force = fx_front * sin_steer + fy_front * cos_steer
-    force_y = front_lateral_force + fy_rear + aero[1]
-    moment_z = p[P_LF] * front_lateral_force - p[P_LR] * fy_rear + aero[5]
 
-    new_speed = max(speed + dt * (force_x / mass + vy * yaw_rate), 0.0)
-    stiffness_front = p[P_CA_FRONT] * (max(loads[0], 0.0) + max(loads[1], 0.0)) * cos_steer / front_forward
-    stiffness_rear = p[P_CA_REAR] * (max(loads[2], 0.0) + max(loads[3], 0.0)) / max(speed, p[P_LOW_SPEED])
-    j11 = -(stiffness_front + stiffness_rear) / mass
-    j12 = (-p[P_LF] * stiffness_front + p[P_LR] * stiffness_rear) / mass - speed
-    j21 = (-p[P_LF] * stiffness_front + p[P_LR] * stiffness_rear) / p[P_IZ]
-    j22 = -(p[P_LF] ** 2 * stiffness_front + p[P_LR] ** 2 * stiffness_rear) / p[P_IZ]
-    rhs_y = dt * (force_y / mass - speed * yaw_rate)
-    rhs_r = dt * (moment_z / p[P_IZ])
-    a11, a12, a21, a22 = 1.0 - dt * j11, -dt * j12, -dt * j21, 1.0 - dt * j22
-    determinant = a11 * a22 - a12 * a21
-    delta_vy = (a22 * rhs_y - a12 * rhs_r) / determinant
-    delta_r = (a11 * rhs_r - a21 * rhs_y) / determinant
-    new_vy, new_yaw_rate = vy + delta_vy, yaw_rate + delta_r
-    accel_x = (new_speed - speed) / dt - vy * yaw_rate
-    accel_y = delta_vy / dt + new_speed * new_yaw_rate
-
-    for w in range(4):
-        ride_inputs[w] = road_z[w]
-        ride_inputs[4 + w] = road_zdot[w]
-    ride_inputs[8] = aero[2]
-    ride_inputs[9] = (p[P_HS] - p[P_HRC]) * (p[P_SPRUNG] * accel_y - aero[1]) + aero[3]
-    ride_inputs[10] = p[P_HS] * (aero[0] - p[P_SPRUNG] * (accel_x + GRAVITY * sin_grade)) + aero[4]
-    for r in range(n_ride):
-        total = 0.0
-        for c in range(n_ride):
-            total += matrices[r, c] * ride[c]
-        for c in range(n_inputs):
-            total += matrices[r, n_ride + c] * ride_inputs[c]
-        new_ride[r] = total
-    heave_accel = 0.0
-    roll_accel = 0.0
-    pitch_accel = 0.0
-    for c in range(n_ride):
-        heave_accel += matrices[n_ride + 0, c] * new_ride[c]
-        roll_accel += matrices[n_ride + 1, c] * new_ride[c]
-        pitch_accel += matrices[n_ride + 2, c] * new_ride[c]
-    for c in range(n_inputs):
-        heave_accel += matrices[n_ride + 0, n_ride + c] * ride_inputs[c]
-        roll_accel += matrices[n_ride + 1, n_ride + c] * ride_inputs[c]
-        pitch_accel += matrices[n_ride + 2, n_ride + c] * ride_inputs[c]
-
-    state_row[0], state_row[1], state_row[2], state_row[3], state_row[4] = (new_speed, new_vy, new_yaw_rate,
-                                                                         accel_x, accel_y)
-    for r in range(n_ride):
-        state_row[_RIDE + r] = new_ride[r]
-    _wheel_loads_scalar(p, static, accel_x + GRAVITY * sin_grade, accel_y, aero[1], new_ride, road_z,
-                        out[_OUT_LOADS:_OUT_LOADS + 4])
-    out_front, out_rear, _ = _slip_angles_scalar(p, new_speed, new_vy, new_yaw_rate, steer, ground_vy)
-    out[0], out[1], out[2] = new_speed, new_vy, new_yaw_rate
-    out[3], out[4], out[5] = accel_x, accel_y, heave_accel  # accel_cog
-    out[6], out[7], out[8] = new_ride[8], new_ride[9], new_yaw_rate  # angular_velocity
-    out[9], out[10], out[11] = roll_accel, pitch_accel, delta_r / dt  # angular_acceleration
-    out[12], out[13] = new_ride[1], new_ride[2]  # roll, pitch
-    out[18], out[19] = out_front, out_rear  # slip_angles
-
-
-@njit(cache=True)
+@njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy")
 def _kernel_sequence(state, steer, axle_force, road_z, road_zdot, ground_vy, aero, grade, dt, p, static, matrices,
                      out):
-    """``n_steps`` substeps of every vehicle; inputs (N, n_steps, ...), outputs (N, n_steps, 20)."""
-    n_vehicles, n_steps = steer.shape
-    scratch = np.empty((5, 16))
-    for i in range(n_vehicles):
-        for k in range(n_steps):
-            _vehicle_step(state[i], steer[i, k], axle_force[i, k], road_z[i, k], road_zdot[i, k],
-                          ground_vy[i, k], aero[i, k], grade[i, k], dt, p, static, matrices, out[i, k],
-                          scratch[0, :4], scratch[1, :4], scratch[2, :4], scratch[3, :_N_RIDE_INPUTS], scratch[4, :14])
+    """``n_steps`` substeps of every car in lane blocks; inputs (N, n_steps, ...), outputs (N, n_steps, 20).
+
+    ``state`` (N, 19) is advanced in place; ``matrices`` is [[Φ, Γ], [heave, roll, pitch rows of A, B]] (17, 25).
+    """
+    n_vehicles = steer.shape[0]
+    motion, ride, drive = np.empty((5, _LANES)), np.empty((_RIDE_U, _LANES)), np.empty((_N_DRIVE_ROWS, _LANES))
+    aero_block, tyre, product = np.empty((6, _LANES)), np.empty((_N_TYRE_ROWS, _LANES)), np.empty((_N_RIDE_STATES,
+                                                                                               _LANES))
+    outputs = np.empty((12, _LANES))
+    for first in range(0, n_vehicles, _LANES):
+        _car_block(state, first, min(_LANES, n_vehicles - first), steer, axle_force, road_z, road_zdot, ground_vy,
+                   aero, grade, dt, p, static, matrices, out, motion, ride, drive, aero_block, tyre, product, outputs)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy")
 def _kernel_single(state, steer, axle_force, road_z, road_zdot, ground_vy, aero, grade, dt, p, static, matrices,
                    out):
-    """One substep of every vehicle; inputs (N, ...), outputs (N, 20)."""
-    scratch = np.empty((5, 16))
-    for i in range(steer.shape[0]):
-        _vehicle_step(state[i], steer[i], axle_force[i], road_z[i], road_zdot[i], ground_vy[i], aero[i],
-                      grade[i], dt, p, static, matrices, out[i],
-                      scratch[0, :4], scratch[1, :4], scratch[2, :4], scratch[3, :_N_RIDE_INPUTS], scratch[4, :14])
+    """One substep of every car: :func:`_kernel_sequence` on inputs (N, ...) seen as (N, 1, ...), outputs (N, 20)."""
+    n = steer.shape[0]
+    _kernel_sequence(state, steer.reshape((n, 1)), axle_force.reshape((n, 1, 2)), road_z.reshape((n, 1, 4)),
+                     road_zdot.reshape((n, 1, 4)), ground_vy.reshape((n, 1)), aero.reshape((n, 1, 6)),
+                     grade.reshape((n, 1)), dt, p, static, matrices, out.reshape((n, 1, _N_OUTPUT_COLUMNS)))

@@ -301,11 +301,28 @@ def random_inputs(rng, n, steps):
     )
 
 
+def harsh_inputs(rng, n, steps):
+    """Inputs that lift wheels off (large road bumps), slide tyres (large steer) and brake standing cars."""
+    inputs = random_inputs(rng, n, steps)
+    inputs.road_z[:] *= 8.0
+    inputs.steer[:] = rng.uniform(-0.4, 0.4, (n, steps))
+    inputs.axle_force_x[:] = rng.uniform(-9000, 9000, (n, steps, 2))
+    return inputs
+
+
+def sliding_or_lifted(model, outputs):
+    """(any wheel lifted off, any axle sliding fully: |tan α| ≥ 3 μ / c_α, the brush model's sliding bound)."""
+    p = model.params
+    per_load = np.array([p.cornering_stiffness_per_load_front, p.cornering_stiffness_per_load_rear])
+    sliding = np.abs(np.tan(outputs.slip_angles)) >= 3 * p.friction_coefficient / per_load
+    return bool(np.any(outputs.wheel_loads <= 0.0)), bool(np.any(sliding))
+
+
 @pytest.mark.parametrize("name", ["saloon", "commonroad_vw_vanagon", "pod"])
 def test_numba_kernel_equals_numpy_reference(name):
     model = CarModel(load_car_params(name))
     rng = np.random.default_rng(7)
-    n, steps = 12, 120
+    n, steps = 21, 120  # one full lane block of 16 cars and a block of the other 5
     state = model.initial_state(n, rng.uniform(0.0, 30.0, n))
     state[:3, 0] = [0.0, 0.3, 1.2]  # standing and crawling cars take the low-speed branches
     inputs = random_inputs(rng, n, steps)
@@ -318,3 +335,40 @@ def test_numba_kernel_equals_numpy_reference(name):
     one_state, one = model.substep(state, dataclasses.replace(inputs, **{
         f.name: getattr(inputs, f.name)[:, 0] for f in dataclasses.fields(ChassisInputs)}), 0.005)
     np.testing.assert_array_equal(one.wheel_loads, fast.wheel_loads[:, 0])
+
+
+def test_numba_kernel_equals_numpy_reference_through_lift_off_sliding_and_braking_to_rest(saloon):
+    rng = np.random.default_rng(11)
+    n, steps = 19, 40
+    state = saloon.initial_state(n, rng.uniform(0.0, 25.0, n))
+    state[:4, 0] = 0.0
+    inputs = harsh_inputs(rng, n, steps)
+    fast_state, fast = saloon.substeps(state, inputs, 0.005, steps)
+    slow_state, slow = saloon.reference_substeps(state, inputs, 0.005, steps)
+    assert sliding_or_lifted(saloon, slow) == (True, True)  # the select branches of the kernel were taken
+    assert np.any(fast.speed[:4] == 0.0)  # brakes held standing cars
+    np.testing.assert_allclose(fast_state, slow_state, rtol=1e-9, atol=1e-9)
+    for field in fast.field_names():
+        np.testing.assert_allclose(getattr(fast, field), getattr(slow, field), rtol=1e-9, atol=1e-7, err_msg=field)
+
+
+@pytest.mark.parametrize("n, position", [(7, 3), (16, 15), (37, 0), (37, 20), (37, 36)])
+def test_a_car_gets_the_same_bits_at_any_batch_size_and_position(saloon, n, position):
+    """Lane blocks of 16 and the shorter last block must not change a car's arithmetic: its results at N = 1
+    equal, bit for bit, its results in a batch of others (full blocks, the remainder, first and last lanes)."""
+    rng = np.random.default_rng(3)
+    steps = 30
+    state = saloon.initial_state(n, rng.uniform(0.0, 30.0, n))
+    state[position, 0] = 0.4  # a crawling car among moving ones: its own low-speed and braking branches
+    inputs = harsh_inputs(rng, n, steps)
+    batch_state, batch = saloon.substeps(state, inputs, 0.005, steps)
+    alone = ChassisInputs(**{f.name: getattr(inputs, f.name)[position:position + 1]
+                             for f in dataclasses.fields(ChassisInputs)})
+    single_state, single = saloon.substeps(state[position:position + 1], alone, 0.005, steps)
+    np.testing.assert_array_equal(batch_state[position], single_state[0])
+    for field in batch.field_names():
+        np.testing.assert_array_equal(getattr(batch, field)[position], getattr(single, field)[0], err_msg=field)
+    first = dataclasses.replace(inputs, **{f.name: getattr(inputs, f.name)[:, 0]
+                                           for f in dataclasses.fields(ChassisInputs)})
+    _, one = saloon.substep(state, first, 0.005)  # the one-substep entry point, same kernel
+    np.testing.assert_array_equal(one.wheel_loads[position], batch.wheel_loads[position, 0])
