@@ -12,6 +12,7 @@ children do.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -22,12 +23,15 @@ DEFAULT_BLOCK_SIZE = 4096
 """Values drawn per vehicle per refill."""
 
 
-def as_generator(seed: SeedLike) -> np.random.Generator:
-    """The Generator itself, or a new PCG64 Generator seeded from an int/SeedSequence/None."""
-    return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
+def as_generator(seed: SeedLike, bit_generator: type[np.random.BitGenerator] = np.random.PCG64) -> np.random.Generator:
+    """The Generator itself, or a new Generator on ``bit_generator`` (PCG64: numpy's default_rng) seeded from an
+    int/SeedSequence/None."""
+    return seed if isinstance(seed, np.random.Generator) else np.random.Generator(bit_generator(seed))
 
 
-def vehicle_generators(seed: SeedLike | Sequence[SeedLike], n_vehicles: int) -> list[np.random.Generator]:
+def vehicle_generators(
+    seed: SeedLike | Sequence[SeedLike], n_vehicles: int, bit_generator: type[np.random.BitGenerator] = np.random.PCG64
+) -> list[np.random.Generator]:
     """One independent Generator per vehicle.
 
     Parameters
@@ -37,6 +41,9 @@ def vehicle_generators(seed: SeedLike | Sequence[SeedLike], n_vehicles: int) -> 
         SeedSequences (vehicle i gets child i, as RoadProfile does); one Generator into N child Generators.
     n_vehicles : int
         N, ≥ 1.
+    bit_generator : BitGenerator class
+        What Generators built from ints/SeedSequences run on (PCG64, numpy's default; SFC64 draws normals about
+        twice as fast). Given Generators keep their own, and so do their spawned children.
 
     Raises
     ------
@@ -49,13 +56,13 @@ def vehicle_generators(seed: SeedLike | Sequence[SeedLike], n_vehicles: int) -> 
     if isinstance(seed, Sequence) and not isinstance(seed, str):
         if len(seed) != n_vehicles:
             raise ValueError(f"seed: got a sequence of {len(seed)}, accepted: one seed per vehicle ({n_vehicles})")
-        generators = [as_generator(entry) for entry in seed]
+        generators = [as_generator(entry, bit_generator) for entry in seed]
         _require_distinct(generators, "seed")
         return generators
     if isinstance(seed, np.random.Generator):
         return seed.spawn(n_vehicles)
     sequence = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
-    return [np.random.default_rng(child) for child in sequence.spawn(n_vehicles)]
+    return [np.random.Generator(bit_generator(child)) for child in sequence.spawn(n_vehicles)]
 
 
 def _require_distinct(generators: list[np.random.Generator], name: str) -> None:
@@ -92,6 +99,7 @@ class VehicleNormals:
         self.block_size = int(block_size)
         self._generators = vehicle_generators(seed, self.n_vehicles)
         self._buffer = np.empty((self.n_vehicles, 0))
+        self._readable = self._read_only(self._buffer)
         self._position = 0
 
     @property
@@ -107,16 +115,20 @@ class VehicleNormals:
         shape_per_vehicle : int or tuple of int
             Shape of one vehicle's draw (filled in C order from its stream).
         """
-        shape = (shape_per_vehicle,) if isinstance(shape_per_vehicle, int) else tuple(shape_per_vehicle)
-        if any(size < 0 for size in shape):
+        if isinstance(shape_per_vehicle, int):  # the common case, without tuple arithmetic
+            shape, count = (shape_per_vehicle,), shape_per_vehicle
+        else:
+            shape = tuple(shape_per_vehicle)
+            count = math.prod(shape)
+        if min(shape, default=0) < 0:
             raise ValueError(f"shape_per_vehicle must have sizes >= 0, got {shape}")
-        count = int(np.prod(shape, dtype=np.int64))
-        if self._position + count > self._buffer.shape[1]:
+        end = self._position + count
+        if end > self._buffer.shape[1]:
             self._refill(count)
-        values = self._buffer[:, self._position : self._position + count].reshape(self.n_vehicles, *shape)
-        self._position += count
-        values.flags.writeable = False
-        return values
+            end = count
+        values = self._readable[:, self._position : end]
+        self._position = end
+        return values if len(shape) == 1 else values.reshape(self.n_vehicles, *shape)
 
     def reseed(self, mask: np.ndarray, seeds: Sequence[SeedLike]) -> None:
         """Give the vehicles where ``mask`` is True new streams; their unread buffered values are discarded.
@@ -150,7 +162,15 @@ class VehicleNormals:
         for vehicle, generator in enumerate(self._generators):
             generator.standard_normal(out=buffer[vehicle, tail.shape[1] :])
         self._buffer = buffer
+        self._readable = self._read_only(buffer)
         self._position = 0
+
+    @staticmethod
+    def _read_only(buffer: np.ndarray) -> np.ndarray:
+        """A read-only view of the buffer, for draws (reseed still writes the unread part through the buffer)."""
+        view = buffer.view()
+        view.flags.writeable = False
+        return view
 
 
 def masked_indices(mask: np.ndarray | None, n_vehicles: int) -> np.ndarray:

@@ -33,14 +33,26 @@ with time constants τ_k = θ_k · 1.5 A_i L_i/U_eff and variances w_k σ_i² (�
 The weights and θ_k were fitted once (least squares on the dB error) to (1 + x)^(−5/3), x = 1.5 A f L/U_eff;
 over x ∈ :data:`KAIMAL_FIT_BAND` the generator's PSD is within :data:`KAIMAL_FIT_MAX_ERROR_DB` of the N400
 spectrum, beyond it it falls as f⁻² instead of f^(−5/3). Each process is discretised exactly,
-x ← a x + √(1 − a²) s e, a = exp(−Δt/τ), so a changing U_eff keeps the variance: O(6) per sample, component
-and vehicle, batched over N.
+x ← a x + √(1 − a²) s e, a = exp(−L Δt/τ) over L samples, so a changing U_eff keeps the variance.
+
+Schedule: term k of component i is updated every m_ik samples and held in between (:func:`update_intervals`:
+m_ik = ⌊τ_ik/(R Δt)⌋ ≥ 1 at U_eff = :data:`SCHEDULE_SPEED`, R = :data:`UPDATES_PER_TIME_CONSTANT`); updates
+start at each call's first sample (the last interval of a call may be shorter), so every vehicle draws the same
+number of normals per call. The held values are exact samples of the OU law, so the variance is exact, and
+the time-averaged autocovariance of a held term (m dividing the call's length) is the straight-line
+interpolation of σ² exp(−|t|/τ) between multiples of mΔt: with m Δt ≤ τ/R it departs from the exponential by
+at most (1 − e^(−1/R))²/8 ≈ 0.08 % of σ², and its spectrum keeps the f⁻² tail (the jumps carry the
+diffusion). At Δt = 5 ms 227 of the 360 normals per vehicle and 20 samples remain (the fast terms need
+every sample). The compiled pass of :meth:`WindModel.sample` (numpy reference :func:`wind_sample_numpy`) does
+the mean angle, U_eff, the OU terms and the relative wind for one vehicle at a time, so a vehicle's bits do
+not depend on N or its place in the batch.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -69,6 +81,20 @@ KAIMAL_FIT_MAX_ERROR_DB = 0.22
 
 MIN_EFFECTIVE_SPEED = 1.0
 """Floor on U_eff, m/s: frozen turbulence needs relative motion through the field."""
+
+SCHEDULE_SPEED = 80.0
+"""U_eff, m/s, at which the OU terms' update intervals are chosen: about the fastest a road vehicle meets the air
+(130 km/h into a 44 m/s storm). A vehicle faster through the air has its slow terms updated less often per τ."""
+
+UPDATES_PER_TIME_CONSTANT = 12.0
+"""R: each OU term is updated at least R times per its time constant at U_eff = :data:`SCHEDULE_SPEED`.
+
+At Δt = 5 ms, 48 vehicles × 60 s, U_eff = 30-120 m/s, the largest Welch PSD error against N400 over 0.5-20 Hz is
+0.6-0.85 dB with R = 12, as without the schedule (0.6-0.9 dB, sampling noise and the fit); R = 4 reaches 2 dB
+and R = 1 4-6 dB, at the held terms' update rates."""
+
+TURBULENCE_BIT_GENERATOR = np.random.SFC64
+"""Bit generator of the per-vehicle streams built from int/SeedSequence seeds (its normals cost half PCG64's)."""
 
 
 def _wind(wind: WindConditions | Storm) -> WindConditions:
@@ -228,12 +254,49 @@ def chinese_hat_gust(
     return np.asarray(amplitude) * shape
 
 
+def update_intervals(wind: WindConditions | Storm, dt: float) -> np.ndarray:
+    """Samples between exact updates of each OU term, shape (3, K), ≥ 1 (see the module notes, Schedule).
+
+    m_ik = max(1, ⌊τ_ik / (R Δt)⌋) with τ_ik the term's time constant at U_eff = :data:`SCHEDULE_SPEED` and
+    R = :data:`UPDATES_PER_TIME_CONSTANT`.
+
+    Parameters
+    ----------
+    wind : WindConditions or Storm
+    dt : float
+        Sample interval Δt, s (> 0).
+    """
+    tau = _time_scale(_wind(wind), SCHEDULE_SPEED)[:, None] * OU_TIME_FACTORS
+    return np.maximum(np.floor(tau / (UPDATES_PER_TIME_CONSTANT * dt)), 1.0).astype(np.int64)
+
+
+def call_schedule(intervals: np.ndarray, n_samples: int) -> tuple[np.ndarray, np.ndarray, int]:
+    """One call's update plan: intervals capped at n_samples, each term's first normal, normals per vehicle.
+
+    Updates start at the call's first sample, so every call (and every vehicle) uses the same plan; term ik
+    takes ⌈n_samples / m_ik⌉ normals, stored term after term (component-major).
+
+    Returns
+    -------
+    intervals : ndarray of int, shape (3, K)
+        min(m_ik, n_samples).
+    offsets : ndarray of int, shape (3, K)
+        Index of term ik's first normal in a vehicle's draw.
+    count : int
+        Normals per vehicle for the call.
+    """
+    capped = np.minimum(intervals, n_samples)
+    counts = (n_samples + capped - 1) // capped
+    ends = np.cumsum(counts.ravel())
+    return capped, (ends - counts.ravel()).reshape(counts.shape), int(ends[-1])
+
+
 class TurbulenceGenerator:
     """Online turbulence (u′, v′, w′) seen by N moving vehicles; see the module notes for the method.
 
-    Every vehicle draws from its own normal stream (:class:`~kinetosis.envs.world.noise.VehicleNormals`) and
-    its OU update is computed element by element, so vehicle i's turbulence is bit-identical for any N and
-    whatever the other vehicles' resets.
+    Every vehicle draws from its own normal stream (:class:`~kinetosis.envs.world.noise.VehicleNormals`, SFC64
+    generators unless Generators are given) and its OU update is computed element by element, so vehicle i's
+    turbulence is bit-identical for any N and whatever the other vehicles' resets.
 
     Parameters
     ----------
@@ -260,7 +323,11 @@ class TurbulenceGenerator:
         self.dt = float(dt)
         # Standard deviation of each OU term, (3, K): σ_i √w_k.
         self._term_std = self.wind.turbulence_std[:, None] * np.sqrt(OU_WEIGHTS)
-        generators = vehicle_generators(seed, n_vehicles)
+        # 1.5 A_i L_i, m: c_i = 1.5 A_i L_i / U_eff (the order of _time_scale, so the bits agree)
+        self._spectrum_scale = 1.5 * self.wind.spectrum_constant.as_array() * self.wind.length_scale.as_array()
+        self.intervals = update_intervals(self.wind, self.dt)
+        self._schedules: dict[int, tuple[np.ndarray, np.ndarray, int]] = {}
+        generators = vehicle_generators(seed, n_vehicles, TURBULENCE_BIT_GENERATOR)
         self._state = self._stationary_states(generators)
         self._normals = VehicleNormals(generators, n_vehicles)
 
@@ -281,7 +348,7 @@ class TurbulenceGenerator:
         elif len(seeds) != chosen.size:
             raise ValueError(f"seeds: got {len(seeds)}, accepted: one per True entry of mask ({chosen.size})")
         else:
-            generators = [as_generator(seed) for seed in seeds]
+            generators = [as_generator(seed, TURBULENCE_BIT_GENERATOR) for seed in seeds]
         if chosen.size:
             self._state[chosen] = self._stationary_states(generators)
         self._normals.reseed(np.isin(np.arange(self.n_vehicles), chosen), generators)
@@ -290,6 +357,15 @@ class TurbulenceGenerator:
         """OU terms drawn from their stationary law N(0, σ_i² w_k), one Generator per vehicle: (n, 3, K)."""
         draws = np.stack([generator.standard_normal(self._term_std.shape) for generator in generators])
         return draws * self._term_std
+
+    def schedule(self, n_samples: int) -> tuple[np.ndarray, np.ndarray, int]:
+        """:func:`call_schedule` of this generator's intervals for a call of n_samples (cached per n_samples)."""
+        plan = self._schedules.get(n_samples)
+        if plan is None:
+            if n_samples < 1:
+                raise ValueError(f"n_samples must be >= 1, got {n_samples}")
+            plan = self._schedules[n_samples] = call_schedule(self.intervals, n_samples)
+        return plan
 
     def sample(self, effective_speed: np.ndarray, n_samples: int) -> np.ndarray:
         """The next n_samples of (u′, v′, w′), m/s, shape (N, n_samples, 3); sample i is at t + i Δt.
@@ -304,66 +380,114 @@ class TurbulenceGenerator:
         effective_speed = np.asarray(effective_speed, dtype=float)
         if effective_speed.shape != (self.n_vehicles,):
             raise ValueError(f"effective_speed must have shape ({self.n_vehicles},), got {effective_speed.shape}")
-        if n_samples < 1:
-            raise ValueError(f"n_samples must be >= 1, got {n_samples}")
-        tau = _time_scale(self.wind, effective_speed)[..., None] * OU_TIME_FACTORS  # (N, 3, K), s
-        decay = np.exp(-self.dt / tau)
-        gain = np.sqrt(1.0 - decay**2) * self._term_std  # exact OU step keeps the variance
-        noise = self._normals.draw((n_samples, *self._state.shape[1:]))
+        intervals, offsets, count = self.schedule(n_samples)
+        time_scale = _time_scale(self.wind, effective_speed)  # (N, 3), s
         output = np.empty((self.n_vehicles, n_samples, len(COMPONENTS)))
-        _advance_turbulence(self._state, decay, gain, noise, output)
+        _advance_turbulence(
+            self._state, time_scale, self._term_std, OU_TIME_FACTORS, intervals, offsets, self.dt,
+            self._normals.draw(count), output,
+        )
         return output
 
 
 def advance_turbulence_numpy(
-    state: np.ndarray, decay: np.ndarray, gain: np.ndarray, noise: np.ndarray
+    state: np.ndarray,
+    time_scale: np.ndarray,
+    term_std: np.ndarray,
+    intervals: np.ndarray,
+    dt: float,
+    noise: np.ndarray,
+    n_samples: int,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Reference (numpy) for the compiled OU-sum kernel: the same operations in the same order.
 
+    Term ik is held for m_ik samples, then advanced exactly over the interval's length L:
+    x ← a x + √(1 − a²) σ_i √w_k e, a = exp(−L Δt/τ_ik), τ_ik = θ_k c_i (module notes).
+
     Parameters
     ----------
-    state, decay, gain : ndarray, shape (N, 3, K)
-        OU terms x_k, a_k = exp(−Δt/τ_k) and √(1 − a_k²) σ_i √w_k.
-    noise : ndarray, shape (N, n_samples, 3, K)
-        Standard normals e.
+    state : ndarray, shape (N, 3, K)
+        OU terms x_ik at the call's first sample, m/s.
+    time_scale : ndarray, shape (N, 3)
+        c_i = 1.5 A_i L_i / U_eff, s.
+    term_std : ndarray, shape (3, K)
+        σ_i √w_k, m/s.
+    intervals : ndarray of int, shape (3, K)
+        Update intervals of the call, capped at n_samples (:func:`call_schedule`).
+    dt : float
+        Δt, s.
+    noise : ndarray, shape (N, count)
+        Standard normals, laid out as :func:`call_schedule` says.
+    n_samples : int
 
     Returns
     -------
     output, state : ndarray
-        Σ_k x_k at each sample, shape (N, n_samples, 3), and the state after the last sample.
+        Σ_k x_ik at each sample, shape (N, n_samples, 3), and the state after the last sample.
     """
-    output = np.empty(noise.shape[:3])
-    for sample in range(noise.shape[1]):
-        total = state[..., 0]
-        for term in range(1, state.shape[-1]):
-            total = total + state[..., term]
-        output[:, sample] = total
-        state = decay * state + gain * noise[:, sample]  # x ← a x + √(1 − a²) s e (exact OU step)
+    _, offsets, _ = call_schedule(intervals, n_samples)
+    state = state.copy()
+    output = np.empty((state.shape[0], n_samples, state.shape[1]))
+    for component in range(state.shape[1]):
+        for term in range(state.shape[2]):
+            tau = time_scale[:, component] * OU_TIME_FACTORS[term]
+            value = state[:, component, term]
+            interval = intervals[component, term]
+            for update, first in enumerate(range(0, n_samples, interval)):
+                length = min(interval, n_samples - first)
+                held = output[:, first : first + length, component]
+                if term == 0:
+                    held[:] = value[:, None]
+                else:
+                    held += value[:, None]
+                decay = np.exp(-(length * dt) / tau)
+                gain = np.sqrt(1.0 - decay * decay) * term_std[component, term]  # exact OU step keeps the variance
+                value = decay * value + gain * noise[:, offsets[component, term] + update]
+            state[:, component, term] = value
     return output, state
 
 
 @numba.njit(cache=True)
-def _advance_turbulence(
-    state: np.ndarray, decay: np.ndarray, gain: np.ndarray, noise: np.ndarray, output: np.ndarray
-) -> None:
-    """Compiled :func:`advance_turbulence_numpy`: ``state`` is advanced in place, ``output`` filled."""
-    n_vehicles, n_samples, n_components, n_terms = noise.shape
-    for vehicle in range(n_vehicles):
-        for component in range(n_components):
-            for sample in range(n_samples):
-                total = state[vehicle, component, 0]
-                for term in range(1, n_terms):
-                    total = total + state[vehicle, component, term]
-                output[vehicle, sample, component] = total
-                for term in range(n_terms):
-                    state[vehicle, component, term] = (
-                        decay[vehicle, component, term] * state[vehicle, component, term]
-                        + gain[vehicle, component, term] * noise[vehicle, sample, component, term]
-                    )
+def _advance_vehicle(state, time_scale, term_std, time_factors, intervals, offsets, dt, noise, output):
+    """One vehicle's OU terms over a call (:func:`advance_turbulence_numpy` for one row): ``state`` (3, K) is
+    advanced in place, ``output`` (n_samples, 3) filled."""
+    n_samples = output.shape[0]
+    n_components, n_terms = state.shape
+    for component in range(n_components):
+        for term in range(n_terms):
+            tau = time_scale[component] * time_factors[term]
+            interval = intervals[component, term]
+            decay_full = math.exp(-(interval * dt) / tau)
+            gain_full = math.sqrt(1.0 - decay_full * decay_full) * term_std[component, term]
+            value = state[component, term]
+            draw = offsets[component, term]
+            for first in range(0, n_samples, interval):
+                last = min(first + interval, n_samples)
+                for sample in range(first, last):
+                    if term == 0:
+                        output[sample, component] = value
+                    else:
+                        output[sample, component] += value
+                decay, gain = decay_full, gain_full
+                if last - first != interval:
+                    decay = math.exp(-((last - first) * dt) / tau)
+                    gain = math.sqrt(1.0 - decay * decay) * term_std[component, term]
+                value = decay * value + gain * noise[draw]  # exact OU step over the interval
+                draw += 1
+            state[component, term] = value
 
 
-@dataclass(frozen=True)
-class WindSample:
+@numba.njit(cache=True)
+def _advance_turbulence(state, time_scale, term_std, time_factors, intervals, offsets, dt, noise, output):
+    """Compiled :func:`advance_turbulence_numpy`: ``state`` (N, 3, K) advanced in place, ``output`` filled."""
+    for vehicle in range(state.shape[0]):
+        _advance_vehicle(
+            state[vehicle], time_scale[vehicle], term_std, time_factors, intervals, offsets, dt, noise[vehicle],
+            output[vehicle],
+        )
+
+
+class WindSample(NamedTuple):
     """Wind at N vehicles over n_samples samples; every array has shape (N, n_samples).
 
     Attributes
@@ -387,6 +511,124 @@ class WindSample:
     yaw_angle: np.ndarray
 
 
+def _input_table(
+    value: np.ndarray | float, n_vehicles: int, n_samples: int, name: str, per_vehicle: bool = False
+) -> np.ndarray:
+    """``value`` as a C-contiguous float array of shape (1 or N, 1 or n_samples), read with numpy broadcasting.
+
+    A 1-D ``value`` is one value per sample (numpy's rule), or per vehicle where ``per_vehicle`` (shape (N,)).
+    """
+    table = np.asarray(value, dtype=np.float64)
+    if table.ndim == 1 and per_vehicle:
+        table = table.reshape(-1, 1)
+    elif table.ndim < 2:
+        table = table.reshape((1,) * (2 - table.ndim) + table.shape)
+    if table.ndim != 2 or table.shape[0] not in (1, n_vehicles) or table.shape[1] not in (1, n_samples):
+        accepted = f"({n_vehicles},) or " if per_vehicle else ""
+        raise ValueError(
+            f"{name} must have shape {accepted}broadcastable to ({n_vehicles}, {n_samples}), got {np.shape(value)}"
+        )
+    return np.ascontiguousarray(table)
+
+
+def wind_sample_numpy(
+    wind: WindConditions | Storm,
+    turbulence: TurbulenceGenerator,
+    heading: np.ndarray,
+    speed: np.ndarray,
+    n_samples: int,
+    lateral_velocity: np.ndarray | float = 0.0,
+    deck_lateral_velocity: np.ndarray | float = 0.0,
+    gust_speed: np.ndarray | float = 0.0,
+) -> np.ndarray:
+    """Reference (numpy) for :meth:`WindModel.sample`'s compiled pass: the same operations in the same order.
+
+    Advances ``turbulence`` (its state and its normal streams) like :meth:`WindModel.sample`; the inputs are
+    those of :meth:`WindModel.sample`. Returns the WindSample fields stacked, shape (5, N, n_samples).
+    """
+    wind = _wind(wind)
+    shape = (turbulence.n_vehicles, n_samples)
+    heading = np.broadcast_to(np.asarray(heading, dtype=float).reshape(shape[0], -1), shape)
+    speed = np.broadcast_to(np.asarray(speed, dtype=float).reshape(shape[0], -1), shape)
+    mean_angle = mean_wind_angle(wind.direction, heading)
+    cosine, sine = np.cos(mean_angle), np.sin(mean_angle)
+    # mean-wind V_rel (relative_wind with U = Ū), its mean over the call sets U_eff (summed in sample order)
+    along = speed + wind.mean_speed * cosine
+    across = wind.mean_speed * sine - lateral_velocity - deck_lateral_velocity
+    effective_speed = np.cumsum(np.sqrt(along * along + across * across), axis=1)[:, -1] / n_samples
+    intervals, _, count = turbulence.schedule(n_samples)
+    fluctuation, turbulence._state = advance_turbulence_numpy(
+        turbulence._state, _time_scale(wind, effective_speed), turbulence._term_std, intervals, turbulence.dt,
+        turbulence._normals.draw(count), n_samples,
+    )
+    output = np.empty((5, *shape))
+    along_wind = wind.mean_speed + gust_speed + fluctuation[..., 0]
+    cross_wind = fluctuation[..., 1]
+    output[0] = np.sqrt(along_wind * along_wind + cross_wind * cross_wind)
+    output[1] = mean_angle + np.arctan2(cross_wind, along_wind)
+    output[2] = fluctuation[..., 2]
+    # relative_wind with U cos β, U sin β expanded by the angle sum (U cos φ = along, U sin φ = cross)
+    along = speed + (along_wind * cosine - cross_wind * sine)
+    across = (along_wind * sine + cross_wind * cosine) - lateral_velocity - deck_lateral_velocity
+    output[3] = np.sqrt(along * along + across * across)
+    output[4] = np.arctan2(across, along)
+    return output
+
+
+@numba.njit(cache=True)
+def _wind_sample(
+    heading, speed, lateral_velocity, deck_lateral_velocity, gust_speed, direction, mean_speed, spectrum_scale,
+    state, term_std, time_factors, intervals, offsets, dt, noise, output,
+):
+    """Compiled :func:`wind_sample_numpy`: one pass per vehicle, ``state`` advanced, ``output`` (5, N, n) filled.
+
+    The inputs are (1 or N, 1 or n) tables (:func:`_input_table`), read with numpy broadcasting.
+    """
+    n_vehicles, n_samples = output.shape[1], output.shape[2]
+    cosine = np.empty(n_samples)
+    sine = np.empty(n_samples)
+    fluctuation = np.empty((n_samples, 3))
+    time_scale = np.empty(3)
+    for vehicle in range(n_vehicles):
+        rows = (
+            min(vehicle, heading.shape[0] - 1), min(vehicle, speed.shape[0] - 1),
+            min(vehicle, lateral_velocity.shape[0] - 1), min(vehicle, deck_lateral_velocity.shape[0] - 1),
+            min(vehicle, gust_speed.shape[0] - 1),
+        )
+        relative_speed_sum = 0.0
+        for sample in range(n_samples):
+            angle = direction + heading[rows[0], min(sample, heading.shape[1] - 1)] - 0.5 * np.pi
+            mean_angle = np.pi - (np.pi - angle) % (2.0 * np.pi)  # mean_wind_angle (Python's % is numpy's mod)
+            output[1, vehicle, sample] = mean_angle
+            cosine[sample] = math.cos(mean_angle)
+            sine[sample] = math.sin(mean_angle)
+            lateral = lateral_velocity[rows[2], min(sample, lateral_velocity.shape[1] - 1)]
+            deck = deck_lateral_velocity[rows[3], min(sample, deck_lateral_velocity.shape[1] - 1)]
+            along = speed[rows[1], min(sample, speed.shape[1] - 1)] + mean_speed * cosine[sample]
+            across = mean_speed * sine[sample] - lateral - deck
+            relative_speed_sum += math.sqrt(along * along + across * across)
+        effective_speed = max(relative_speed_sum / n_samples, MIN_EFFECTIVE_SPEED)
+        for component in range(3):
+            time_scale[component] = spectrum_scale[component] / effective_speed
+        _advance_vehicle(
+            state[vehicle], time_scale, term_std, time_factors, intervals, offsets, dt, noise[vehicle], fluctuation
+        )
+        for sample in range(n_samples):
+            along_wind = mean_speed + gust_speed[rows[4], min(sample, gust_speed.shape[1] - 1)] + fluctuation[sample, 0]
+            cross_wind = fluctuation[sample, 1]
+            output[0, vehicle, sample] = math.sqrt(along_wind * along_wind + cross_wind * cross_wind)
+            output[1, vehicle, sample] += math.atan2(cross_wind, along_wind)
+            output[2, vehicle, sample] = fluctuation[sample, 2]
+            lateral = lateral_velocity[rows[2], min(sample, lateral_velocity.shape[1] - 1)]
+            deck = deck_lateral_velocity[rows[3], min(sample, deck_lateral_velocity.shape[1] - 1)]
+            along = speed[rows[1], min(sample, speed.shape[1] - 1)] + (
+                along_wind * cosine[sample] - cross_wind * sine[sample]
+            )
+            across = (along_wind * sine[sample] + cross_wind * cosine[sample]) - lateral - deck
+            output[3, vehicle, sample] = math.sqrt(along * along + across * across)
+            output[4, vehicle, sample] = math.atan2(across, along)
+
+
 class WindModel:
     """Storm wind at N moving vehicles: mean wind, turbulence along the path, optional gusts, relative wind.
 
@@ -405,6 +647,8 @@ class WindModel:
     ) -> None:
         self.wind = _wind(wind)
         self.turbulence = TurbulenceGenerator(self.wind, n_vehicles, dt, seed)
+        self._direction = self.wind.direction
+        self._mean_speed = float(self.wind.mean_speed)
 
     def reset(self, mask: np.ndarray | None = None, seeds: Sequence[SeedLike] | None = None) -> None:
         """New turbulence realisations for the vehicles in ``mask`` (all if None); see
@@ -420,7 +664,7 @@ class WindModel:
         deck_lateral_velocity: np.ndarray | float = 0.0,
         gust_speed: np.ndarray | float = 0.0,
     ) -> WindSample:
-        """Wind over the next n_samples samples.
+        """Wind over the next n_samples samples, in one compiled pass (numpy reference: :func:`wind_sample_numpy`).
 
         Parameters
         ----------
@@ -434,18 +678,17 @@ class WindModel:
         gust_speed : ndarray or float, broadcastable to (N, n_samples)
             Extra along-wind speed from :func:`one_minus_cosine_gust` / :func:`chinese_hat_gust`, m/s.
         """
-        shape = (self.turbulence.n_vehicles, n_samples)
-        heading = np.broadcast_to(np.asarray(heading, dtype=float).reshape(shape[0], -1), shape)
-        speed = np.broadcast_to(np.asarray(speed, dtype=float).reshape(shape[0], -1), shape)
-        mean_angle = mean_wind_angle(self.wind.direction, heading)
-        mean_relative_speed, _ = relative_wind(
-            self.wind.mean_speed, mean_angle, speed, lateral_velocity, deck_lateral_velocity
+        turbulence = self.turbulence
+        n_vehicles = turbulence.n_vehicles
+        intervals, offsets, count = turbulence.schedule(n_samples)
+        output = np.empty((5, n_vehicles, n_samples))
+        _wind_sample(
+            _input_table(heading, n_vehicles, n_samples, "heading", per_vehicle=True),
+            _input_table(speed, n_vehicles, n_samples, "speed", per_vehicle=True),
+            _input_table(lateral_velocity, n_vehicles, n_samples, "lateral_velocity"),
+            _input_table(deck_lateral_velocity, n_vehicles, n_samples, "deck_lateral_velocity"),
+            _input_table(gust_speed, n_vehicles, n_samples, "gust_speed"), self._direction, self._mean_speed,
+            turbulence._spectrum_scale, turbulence._state, turbulence._term_std, OU_TIME_FACTORS, intervals, offsets,
+            turbulence.dt, turbulence._normals.draw(count), output,
         )
-        turbulence = self.turbulence.sample(mean_relative_speed.mean(axis=1), n_samples)
-        along = self.wind.mean_speed + gust_speed + turbulence[..., 0]
-        wind_speed = np.hypot(along, turbulence[..., 1])
-        wind_angle = mean_angle + np.arctan2(turbulence[..., 1], along)
-        relative_speed, yaw_angle = relative_wind(
-            wind_speed, wind_angle, speed, lateral_velocity, deck_lateral_velocity
-        )
-        return WindSample(wind_speed, wind_angle, turbulence[..., 2], relative_speed, yaw_angle)
+        return WindSample(output[0], output[1], output[2], output[3], output[4])

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from kinetosis.envs.world.noise import VehicleNormals, vehicle_generators
+from kinetosis.envs.world.noise import VehicleNormals, as_generator, vehicle_generators
 
 
 def test_each_vehicle_reads_its_own_generator_stream_across_refills():
@@ -83,3 +83,31 @@ def test_bad_seeds_and_masks_are_clear_errors():
         normals.reseed(np.ones(2, dtype=bool), [1, 2])
     with pytest.raises(ValueError, match="block_size"):
         VehicleNormals(0, 3, block_size=0)
+
+
+def test_bit_generator_choice_seeds_each_vehicle_from_its_child_sequence():
+    spawned = vehicle_generators(6, 3, np.random.SFC64)
+    children = np.random.SeedSequence(6).spawn(3)
+    for generator, child in zip(spawned, children, strict=True):
+        assert isinstance(generator.bit_generator, np.random.SFC64)
+        reference = np.random.Generator(np.random.SFC64(child))
+        assert np.array_equal(generator.standard_normal(5), reference.standard_normal(5))
+    listed = vehicle_generators([1, 2], 2, np.random.SFC64)
+    assert np.array_equal(listed[1].standard_normal(3), np.random.Generator(np.random.SFC64(2)).standard_normal(3))
+    # a given Generator keeps its own bit generator, and so do its spawned children
+    assert all(isinstance(g.bit_generator, np.random.PCG64)
+               for g in vehicle_generators(np.random.default_rng(1), 2, np.random.SFC64))
+    assert isinstance(as_generator(3, np.random.SFC64).bit_generator, np.random.SFC64)
+    assert np.array_equal(as_generator(3).standard_normal(4), np.random.default_rng(3).standard_normal(4))
+
+
+def test_draws_are_read_only_views_and_tuple_shapes_fill_in_c_order():
+    normals = VehicleNormals([21, 22], 2, block_size=16)
+    flat = normals.draw(6)
+    shaped = normals.draw((2, 3))
+    expected = np.stack([np.random.default_rng(seed).standard_normal(12) for seed in (21, 22)])
+    assert np.array_equal(flat, expected[:, :6]) and np.array_equal(shaped, expected[:, 6:].reshape(2, 2, 3))
+    with pytest.raises(ValueError, match="read-only"):
+        flat[0, 0] = 1.0
+    with pytest.raises(ValueError, match="shape_per_vehicle must have sizes >= 0"):
+        normals.draw((2, -1))

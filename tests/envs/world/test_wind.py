@@ -11,15 +11,21 @@ from kinetosis.envs.world.storms import load_storm
 from kinetosis.envs.world.wind import (
     KAIMAL_FIT_BAND,
     KAIMAL_FIT_MAX_ERROR_DB,
+    OU_TIME_FACTORS,
+    SCHEDULE_SPEED,
+    UPDATES_PER_TIME_CONSTANT,
     TurbulenceGenerator,
     WindModel,
     _advance_turbulence,
     advance_turbulence_numpy,
+    call_schedule,
     chinese_hat_gust,
     generator_spectrum,
     mean_wind_angle,
     one_minus_cosine_gust,
     relative_wind,
+    update_intervals,
+    wind_sample_numpy,
     wind_spectrum,
 )
 
@@ -216,15 +222,122 @@ def test_each_vehicle_sees_the_same_wind_to_the_bit_whatever_the_batch():
     assert np.array_equal(run_vehicles(range(13)), batch)  # same seeds, same wind
 
 
-def test_compiled_turbulence_kernel_equals_the_numpy_reference():
+@pytest.mark.parametrize("n_samples", [1, 20, 25])
+def test_compiled_turbulence_kernel_equals_the_numpy_reference(n_samples):
     rng = np.random.default_rng(3)
     state = rng.standard_normal((7, 3, 6))
-    decay, gain = rng.uniform(0.0, 1.0, (7, 3, 6)), rng.uniform(0.0, 2.0, (7, 3, 6))
-    noise = rng.standard_normal((7, 25, 3, 6))
-    expected_output, expected_state = advance_turbulence_numpy(state.copy(), decay, gain, noise)
-    output = np.empty((7, 25, 3))
-    _advance_turbulence(state, decay, gain, noise, output)
-    assert np.array_equal(output, expected_output) and np.array_equal(state, expected_state)
+    time_scale = rng.uniform(0.5, 40.0, (7, 3))
+    term_std = rng.uniform(0.1, 2.0, (3, 6))
+    # intervals of 1, dividing n_samples, not dividing it (a short last interval) and longer than the call
+    schedule = call_schedule(np.array([[1, 2, 3, 7, 20, 40]] * 3), n_samples)
+    noise = rng.standard_normal((7, schedule[2]))
+    expected_output, expected_state = advance_turbulence_numpy(state, time_scale, term_std, schedule[0], 0.005, noise,
+                                                               n_samples)
+    output = np.empty((7, n_samples, 3))
+    _advance_turbulence(state, time_scale, term_std, OU_TIME_FACTORS, *schedule[:2], 0.005, noise, output)
+    # numpy's SIMD exp may differ from libm's in the last bit; nothing else differs
+    assert output == pytest.approx(expected_output, rel=1e-12, abs=1e-12)
+    assert state == pytest.approx(expected_state, rel=1e-12, abs=1e-12)
+
+
+def test_call_schedule_counts_one_normal_per_update():
+    intervals, offsets, count = call_schedule(np.array([[1, 3, 20], [25, 7, 2]]), 20)
+    assert intervals.tolist() == [[1, 3, 20], [20, 7, 2]]
+    counts = [20, 7, 1, 1, 3, 10]  # ceil(20 / m)
+    assert offsets.ravel().tolist() == np.concatenate([[0], np.cumsum(counts)[:-1]]).tolist()
+    assert count == sum(counts)
+
+
+def test_update_intervals_hold_r_updates_per_time_constant_at_the_schedule_speed():
+    dt = 0.005
+    intervals = update_intervals(STORM, dt)
+    wind = STORM.wind
+    tau = (1.5 * wind.spectrum_constant.as_array() * wind.length_scale.as_array() / SCHEDULE_SPEED)[:, None] * (
+        OU_TIME_FACTORS
+    )
+    assert np.all(intervals >= 1)
+    slow = intervals > 1
+    assert np.all(intervals[slow] * dt * UPDATES_PER_TIME_CONSTANT <= tau[slow])
+    assert np.all((intervals[slow] + 1) * dt * UPDATES_PER_TIME_CONSTANT > tau[slow])
+    assert np.all(tau[~slow] < 2 * dt * UPDATES_PER_TIME_CONSTANT)
+
+
+@pytest.mark.parametrize("effective_speed", [30.0, SCHEDULE_SPEED])
+def test_scheduled_turbulence_at_200_hz_keeps_rms_and_psd(effective_speed):
+    # the env's rate: 5 ms samples in calls of 20, slow terms held between exact updates (module notes)
+    n_vehicles, dt, n_calls = 48, 0.005, 600
+    generator = TurbulenceGenerator(STORM, n_vehicles, dt, seed=4)
+    assert generator.schedule(20)[2] < 0.7 * 20 * 18  # fewer normals than one per term and sample
+    speeds = np.full(n_vehicles, effective_speed)
+    series = np.concatenate([generator.sample(speeds, 20) for _ in range(n_calls)], axis=1)
+    rms = np.sqrt(np.mean(series**2, axis=(0, 1)))  # about the known zero mean
+    assert rms == pytest.approx(STORM.wind.turbulence_std, rel=0.05)
+    frequency, psd = scipy.signal.welch(series, fs=1 / dt, nperseg=2000, axis=1)
+    psd = psd.mean(axis=0)
+    band = (frequency >= 0.5) & (frequency <= 20.0)
+    for index, component in enumerate("uvw"):
+        target = wind_spectrum(STORM, frequency[band], component, mean_speed=effective_speed)
+        error_db = 10 * np.log10(psd[band, index] / target)
+        assert np.abs(error_db).max() < 1.5, component
+
+
+def test_wind_sample_kernel_matches_the_numpy_reference_over_calls():
+    compiled, reference = WindModel(STORM, 5, 0.005, 8), WindModel(STORM, 5, 0.005, 8)
+    rng = np.random.default_rng(2)
+    for _ in range(4):
+        heading, speed = rng.uniform(-7, 7, (5, 20)), rng.uniform(0, 40, 5)
+        lateral, deck, gust = rng.normal(size=(5, 1)), rng.normal(size=(5, 20)), rng.uniform(0, 6, 20)
+        got = compiled.sample(heading, speed, 20, lateral, deck, gust)
+        expected = wind_sample_numpy(STORM, reference.turbulence, heading, speed, 20, lateral, deck, gust)
+        for field, values in zip(got._fields, expected, strict=True):
+            assert getattr(got, field) == pytest.approx(values, rel=1e-12, abs=1e-12), field
+    assert compiled.turbulence._state == pytest.approx(reference.turbulence._state, rel=1e-12, abs=1e-12)
+
+
+def test_wind_sample_relative_wind_agrees_with_relative_wind_of_its_own_wind():
+    # independent route: relative_wind's trigonometric form on the returned wind speed and angle
+    model = WindModel(STORM, 6, 0.005, 1)
+    heading, speed = np.linspace(-3, 3, 6), np.linspace(0, 30, 6)
+    lateral, deck = 0.4, np.linspace(-1, 1, 20)
+    sample = model.sample(heading, speed, 20, lateral, deck, gust_speed=2.0)
+    relative_speed, yaw = relative_wind(sample.wind_speed, sample.wind_angle, speed[:, None], lateral, deck)
+    assert sample.relative_speed == pytest.approx(relative_speed, abs=1e-9)
+    assert np.cos(sample.yaw_angle - yaw) == pytest.approx(1.0, abs=1e-12)
+
+
+@pytest.mark.parametrize(("name", "value", "message"), [
+    ("heading", np.zeros(3), r"heading must have shape \(4,\) or broadcastable to \(4, 20\), got \(3,\)"),
+    ("lateral_velocity", np.zeros((4, 3)), r"lateral_velocity must have shape broadcastable to \(4, 20\)"),
+    ("gust_speed", np.zeros((2, 20)), r"gust_speed must have shape broadcastable to \(4, 20\), got \(2, 20\)"),
+])
+def test_wind_sample_rejects_inputs_of_the_wrong_shape_naming_them(name, value, message):
+    arguments = dict(heading=np.zeros(4), speed=np.full(4, 10.0), n_samples=20)
+    arguments[name] = value
+    with pytest.raises(ValueError, match=message):
+        WindModel(STORM, 4, 0.005, 0).sample(**arguments)
+
+
+def vehicle_run(vehicle, batch_size, position, steps=3):
+    """Vehicle ``vehicle``'s wind over ``steps`` calls when it sits at ``position`` in a batch of others."""
+    others = [1000 + index for index in range(batch_size - 1)]
+    vehicles = np.array(others[:position] + [vehicle] + others[position:])
+    model = WindModel(STORM, batch_size, 0.005, [int(seed) for seed in 7 + vehicles])
+    heading, speed = 0.01 * vehicles, 10.0 + vehicles % 23
+    samples = []
+    for step in range(steps):
+        if step == 1:
+            model.reset(vehicles % 2 == 1, [int(seed) for seed in 50 + vehicles[vehicles % 2 == 1]])
+        sample = model.sample(heading, speed, 20, lateral_velocity=0.05 * vehicles[:, None],
+                              deck_lateral_velocity=np.sin(vehicles)[:, None] * np.ones(20))
+        samples.append(np.stack(sample)[:, position])
+    return np.stack(samples)
+
+
+def test_a_vehicles_wind_is_bit_identical_at_n_1_7_and_37_wherever_it_sits():
+    for vehicle in (3, 8):
+        alone = vehicle_run(vehicle, 1, 0)
+        for batch_size, position in ((7, 0), (7, 6), (37, 5), (37, 36)):
+            assert np.array_equal(vehicle_run(vehicle, batch_size, position), alone), (vehicle, batch_size, position)
 
 
 def test_unseeded_reset_changes_only_the_masked_vehicles_realisation():
