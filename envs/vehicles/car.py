@@ -548,7 +548,7 @@ def _reference_step(model: CarModel, state: np.ndarray, inputs: ChassisInputs, d
 # ---------------------------------------------------------------------------------------------
 # Work arrays are (rows, _LANES): each row is contiguous over the lanes, so a loop over the lanes with no calls
 # and selects instead of branches is vectorised by LLVM. SIMD lanes round each +, −, ×, ÷ and √ as scalar code
-# does (no fastmath, so no contraction into FMA), and the libm calls (cos, sin, tanh, arctan, tan) run one lane
+# does (no fastmath, so no contraction into FMA), and the libm calls (cos, sin, tanh, arctan) run one lane
 # at a time in loops of their own, so a car gets the same bits whatever N is and wherever it sits in the batch;
 # the last block of N mod _LANES cars runs the same loops with a shorter lane count.
 _LANES = 16
@@ -689,11 +689,10 @@ def _car_block(state, first, lanes, steer, axle_force, road_z, road_zdot, ground
             front_lateral = relative_vy + lf * yaw_rate
             front_forward = max(speed * cos_steer + front_lateral * sin_steer, low_speed)
             tyre[_FRONT_FORWARD, lane] = front_forward
-            tyre[_TAN_FRONT, lane] = (front_lateral * cos_steer - speed * sin_steer) / front_forward
-            tyre[_TAN_REAR, lane] = (relative_vy - lr * yaw_rate) / max(speed, low_speed)
-        for lane in range(lanes):  # libm calls: σ = tan α of the slip angles α = −arctan(...)
-            tyre[_TAN_FRONT, lane] = np.tan(-np.arctan(tyre[_TAN_FRONT, lane]))
-            tyre[_TAN_REAR, lane] = np.tan(-np.arctan(tyre[_TAN_REAR, lane]))
+            # σ = tan α of the slip angles α = −arctan(v_lateral / v_forward): −v_lateral / v_forward, without the
+            # round trip through arctan and tan (two libm calls an axle, a fifth of the kernel's time at N = 256).
+            tyre[_TAN_FRONT, lane] = -((front_lateral * cos_steer - speed * sin_steer) / front_forward)
+            tyre[_TAN_REAR, lane] = -((relative_vy - lr * yaw_rate) / max(speed, low_speed))
         for lane in range(lanes):  # brush tyres, body forces, v_x explicit, (v_y, ω_z) linearly implicit
             speed, vy, yaw_rate = motion[0, lane], motion[1, lane], motion[2, lane]
             cos_steer, sin_steer = drive[_COS_STEER, lane], drive[_SIN_STEER, lane]
@@ -751,8 +750,8 @@ def _car_block(state, first, lanes, steer, axle_force, road_z, road_zdot, ground
             front_lateral = relative_vy + lf * motion[2, lane]
             cos_steer, sin_steer = drive[_COS_STEER, lane], drive[_SIN_STEER, lane]
             front_forward = max(motion[0, lane] * cos_steer + front_lateral * sin_steer, low_speed)
-            tyre[_TAN_FRONT, lane] = (front_lateral * cos_steer - motion[0, lane] * sin_steer) / front_forward
-            tyre[_TAN_REAR, lane] = (relative_vy - lr * motion[2, lane]) / max(motion[0, lane], low_speed)
+            tyre[_TAN_FRONT, lane] = -((front_lateral * cos_steer - motion[0, lane] * sin_steer) / front_forward)
+            tyre[_TAN_REAR, lane] = -((relative_vy - lr * motion[2, lane]) / max(motion[0, lane], low_speed))
         for lane in range(lanes):  # scatter the packed outputs
             i = first + lane
             out[i, k, 0], out[i, k, 1], out[i, k, 2] = motion[0, lane], motion[1, lane], motion[2, lane]
@@ -762,8 +761,8 @@ def _car_block(state, first, lanes, steer, axle_force, road_z, road_zdot, ground
             out[i, k, 12], out[i, k, 13] = ride[1, lane], ride[2, lane]  # roll, pitch
             for w in range(4):
                 out[i, k, _OUT_LOADS + w] = tyre[_LOADS + w, lane]
-            out[i, k, 18] = -np.arctan(tyre[_TAN_FRONT, lane])  # slip angles
-            out[i, k, 19] = -np.arctan(tyre[_TAN_REAR, lane])
+            out[i, k, 18] = np.arctan(tyre[_TAN_FRONT, lane])  # slip angles α = arctan σ
+            out[i, k, 19] = np.arctan(tyre[_TAN_REAR, lane])
     for lane in range(lanes):
         for c in range(5):
             state[first + lane, c] = motion[c, lane]
