@@ -328,8 +328,14 @@ class TurbulenceGenerator:
         self.intervals = update_intervals(self.wind, self.dt)
         self._schedules: dict[int, tuple[np.ndarray, np.ndarray, int]] = {}
         generators = vehicle_generators(seed, n_vehicles, TURBULENCE_BIT_GENERATOR)
-        self._state = self._stationary_states(generators)
+        # OU terms x_ik, m/s, vehicles innermost (3, K, N), so the compiled updates run across vehicles in SIMD lanes
+        self._terms = np.ascontiguousarray(np.moveaxis(self._stationary_states(generators), 0, -1))
         self._normals = VehicleNormals(generators, n_vehicles)
+
+    @property
+    def state(self) -> np.ndarray:
+        """OU terms x_ik of every vehicle, m/s, shape (N, 3, K) (a view: writing it sets the state)."""
+        return np.moveaxis(self._terms, -1, 0)
 
     def reset(self, mask: np.ndarray | None = None, seeds: Sequence[SeedLike] | None = None) -> None:
         """Draw stationary initial states for the vehicles in ``mask`` (all if None) from new streams.
@@ -350,7 +356,7 @@ class TurbulenceGenerator:
         else:
             generators = [as_generator(seed, TURBULENCE_BIT_GENERATOR) for seed in seeds]
         if chosen.size:
-            self._state[chosen] = self._stationary_states(generators)
+            self.state[chosen] = self._stationary_states(generators)
         self._normals.reseed(np.isin(np.arange(self.n_vehicles), chosen), generators)
 
     def _stationary_states(self, generators: list[np.random.Generator]) -> np.ndarray:
@@ -381,13 +387,13 @@ class TurbulenceGenerator:
         if effective_speed.shape != (self.n_vehicles,):
             raise ValueError(f"effective_speed must have shape ({self.n_vehicles},), got {effective_speed.shape}")
         intervals, offsets, count = self.schedule(n_samples)
-        time_scale = _time_scale(self.wind, effective_speed)  # (N, 3), s
-        output = np.empty((self.n_vehicles, n_samples, len(COMPONENTS)))
+        time_scale = np.ascontiguousarray(_time_scale(self.wind, effective_speed).T)  # (3, N), s
+        output = np.empty((len(COMPONENTS), n_samples, self.n_vehicles))
         _advance_turbulence(
-            self._state, time_scale, self._term_std, OU_TIME_FACTORS, intervals, offsets, self.dt,
+            self._terms, time_scale, self._term_std, OU_TIME_FACTORS, intervals, offsets, self.dt,
             self._normals.draw(count), output,
         )
-        return output
+        return output.transpose(2, 1, 0)
 
 
 def advance_turbulence_numpy(
@@ -448,43 +454,40 @@ def advance_turbulence_numpy(
 
 
 @numba.njit(cache=True)
-def _advance_vehicle(state, time_scale, term_std, time_factors, intervals, offsets, dt, noise, output):
-    """One vehicle's OU terms over a call (:func:`advance_turbulence_numpy` for one row): ``state`` (3, K) is
-    advanced in place, ``output`` (n_samples, 3) filled."""
-    n_samples = output.shape[0]
-    n_components, n_terms = state.shape
+def _advance_turbulence(terms, time_scale, term_std, time_factors, intervals, offsets, dt, noise, output):
+    """Compiled :func:`advance_turbulence_numpy`, vehicles innermost: ``terms`` (3, K, N) advanced in place,
+    ``output`` (3, n_samples, N) filled from ``time_scale`` (3, N) and ``noise`` (N, count)."""
+    n_components, n_terms, n_vehicles = terms.shape
+    n_samples = output.shape[1]
+    decay_full, gain_full = np.empty(n_vehicles), np.empty(n_vehicles)
+    decay_last, gain_last = np.empty(n_vehicles), np.empty(n_vehicles)
     for component in range(n_components):
         for term in range(n_terms):
-            tau = time_scale[component] * time_factors[term]
             interval = intervals[component, term]
-            decay_full = math.exp(-(interval * dt) / tau)
-            gain_full = math.sqrt(1.0 - decay_full * decay_full) * term_std[component, term]
-            value = state[component, term]
+            last_length = n_samples - (n_samples - 1) // interval * interval
+            std = term_std[component, term]
+            for vehicle in range(n_vehicles):  # libm exp: one call per vehicle and interval length
+                tau = time_scale[component, vehicle] * time_factors[term]
+                decay_full[vehicle] = math.exp(-(interval * dt) / tau)
+                gain_full[vehicle] = math.sqrt(1.0 - decay_full[vehicle] * decay_full[vehicle]) * std
+                if last_length != interval:  # a shorter last interval
+                    decay_last[vehicle] = math.exp(-(last_length * dt) / tau)
+                    gain_last[vehicle] = math.sqrt(1.0 - decay_last[vehicle] * decay_last[vehicle]) * std
+            value = terms[component, term]
             draw = offsets[component, term]
             for first in range(0, n_samples, interval):
-                last = min(first + interval, n_samples)
-                for sample in range(first, last):
+                for sample in range(first, min(first + interval, n_samples)):  # held between updates
                     if term == 0:
-                        output[sample, component] = value
+                        for vehicle in range(n_vehicles):
+                            output[component, sample, vehicle] = value[vehicle]
                     else:
-                        output[sample, component] += value
-                decay, gain = decay_full, gain_full
-                if last - first != interval:
-                    decay = math.exp(-((last - first) * dt) / tau)
-                    gain = math.sqrt(1.0 - decay * decay) * term_std[component, term]
-                value = decay * value + gain * noise[draw]  # exact OU step over the interval
+                        for vehicle in range(n_vehicles):
+                            output[component, sample, vehicle] += value[vehicle]
+                shorter = first + interval > n_samples
+                decay, gain = (decay_last, gain_last) if shorter else (decay_full, gain_full)
+                for vehicle in range(n_vehicles):  # exact OU step over the interval
+                    value[vehicle] = decay[vehicle] * value[vehicle] + gain[vehicle] * noise[vehicle, draw]
                 draw += 1
-            state[component, term] = value
-
-
-@numba.njit(cache=True)
-def _advance_turbulence(state, time_scale, term_std, time_factors, intervals, offsets, dt, noise, output):
-    """Compiled :func:`advance_turbulence_numpy`: ``state`` (N, 3, K) advanced in place, ``output`` filled."""
-    for vehicle in range(state.shape[0]):
-        _advance_vehicle(
-            state[vehicle], time_scale[vehicle], term_std, time_factors, intervals, offsets, dt, noise[vehicle],
-            output[vehicle],
-        )
 
 
 class WindSample(NamedTuple):
@@ -557,8 +560,8 @@ def wind_sample_numpy(
     across = wind.mean_speed * sine - lateral_velocity - deck_lateral_velocity
     effective_speed = np.cumsum(np.sqrt(along * along + across * across), axis=1)[:, -1] / n_samples
     intervals, _, count = turbulence.schedule(n_samples)
-    fluctuation, turbulence._state = advance_turbulence_numpy(
-        turbulence._state, _time_scale(wind, effective_speed), turbulence._term_std, intervals, turbulence.dt,
+    fluctuation, turbulence.state[...] = advance_turbulence_numpy(
+        turbulence.state, _time_scale(wind, effective_speed), turbulence._term_std, intervals, turbulence.dt,
         turbulence._normals.draw(count), n_samples,
     )
     output = np.empty((5, *shape))
@@ -578,53 +581,55 @@ def wind_sample_numpy(
 @numba.njit(cache=True)
 def _wind_sample(
     heading, speed, lateral_velocity, deck_lateral_velocity, gust_speed, direction, mean_speed, spectrum_scale,
-    state, term_std, time_factors, intervals, offsets, dt, noise, output,
+    terms, term_std, time_factors, intervals, offsets, dt, noise, output,
 ):
-    """Compiled :func:`wind_sample_numpy`: one pass per vehicle, ``state`` advanced, ``output`` (5, N, n) filled.
+    """Compiled :func:`wind_sample_numpy`: ``terms`` (3, K, N) advanced, ``output`` (5, N, n) filled.
 
-    The inputs are (1 or N, 1 or n) tables (:func:`_input_table`), read with numpy broadcasting.
+    Three passes: mean angle and U_eff per vehicle (libm calls), the OU terms across vehicles
+    (:func:`_advance_turbulence`), the relative wind per vehicle. The inputs are (1 or N, 1 or n) tables
+    (:func:`_input_table`), read with numpy broadcasting.
     """
     n_vehicles, n_samples = output.shape[1], output.shape[2]
-    cosine = np.empty(n_samples)
-    sine = np.empty(n_samples)
-    fluctuation = np.empty((n_samples, 3))
-    time_scale = np.empty(3)
+    cosine = np.empty((n_vehicles, n_samples))
+    sine = np.empty((n_vehicles, n_samples))
+    time_scale = np.empty((3, n_vehicles))
     for vehicle in range(n_vehicles):
-        rows = (
-            min(vehicle, heading.shape[0] - 1), min(vehicle, speed.shape[0] - 1),
-            min(vehicle, lateral_velocity.shape[0] - 1), min(vehicle, deck_lateral_velocity.shape[0] - 1),
-            min(vehicle, gust_speed.shape[0] - 1),
-        )
+        heading_row, speed_row = min(vehicle, heading.shape[0] - 1), min(vehicle, speed.shape[0] - 1)
+        lateral_row = min(vehicle, lateral_velocity.shape[0] - 1)
+        deck_row = min(vehicle, deck_lateral_velocity.shape[0] - 1)
         relative_speed_sum = 0.0
         for sample in range(n_samples):
-            angle = direction + heading[rows[0], min(sample, heading.shape[1] - 1)] - 0.5 * np.pi
+            angle = direction + heading[heading_row, min(sample, heading.shape[1] - 1)] - 0.5 * np.pi
             mean_angle = np.pi - (np.pi - angle) % (2.0 * np.pi)  # mean_wind_angle (Python's % is numpy's mod)
             output[1, vehicle, sample] = mean_angle
-            cosine[sample] = math.cos(mean_angle)
-            sine[sample] = math.sin(mean_angle)
-            lateral = lateral_velocity[rows[2], min(sample, lateral_velocity.shape[1] - 1)]
-            deck = deck_lateral_velocity[rows[3], min(sample, deck_lateral_velocity.shape[1] - 1)]
-            along = speed[rows[1], min(sample, speed.shape[1] - 1)] + mean_speed * cosine[sample]
-            across = mean_speed * sine[sample] - lateral - deck
+            cosine[vehicle, sample] = math.cos(mean_angle)
+            sine[vehicle, sample] = math.sin(mean_angle)
+            lateral = lateral_velocity[lateral_row, min(sample, lateral_velocity.shape[1] - 1)]
+            deck = deck_lateral_velocity[deck_row, min(sample, deck_lateral_velocity.shape[1] - 1)]
+            along = speed[speed_row, min(sample, speed.shape[1] - 1)] + mean_speed * cosine[vehicle, sample]
+            across = mean_speed * sine[vehicle, sample] - lateral - deck
             relative_speed_sum += math.sqrt(along * along + across * across)
         effective_speed = max(relative_speed_sum / n_samples, MIN_EFFECTIVE_SPEED)
         for component in range(3):
-            time_scale[component] = spectrum_scale[component] / effective_speed
-        _advance_vehicle(
-            state[vehicle], time_scale, term_std, time_factors, intervals, offsets, dt, noise[vehicle], fluctuation
-        )
+            time_scale[component, vehicle] = spectrum_scale[component] / effective_speed
+    fluctuation = np.empty((3, n_samples, n_vehicles))
+    _advance_turbulence(terms, time_scale, term_std, time_factors, intervals, offsets, dt, noise, fluctuation)
+    for vehicle in range(n_vehicles):
+        speed_row, gust_row = min(vehicle, speed.shape[0] - 1), min(vehicle, gust_speed.shape[0] - 1)
+        lateral_row = min(vehicle, lateral_velocity.shape[0] - 1)
+        deck_row = min(vehicle, deck_lateral_velocity.shape[0] - 1)
         for sample in range(n_samples):
-            along_wind = mean_speed + gust_speed[rows[4], min(sample, gust_speed.shape[1] - 1)] + fluctuation[sample, 0]
-            cross_wind = fluctuation[sample, 1]
+            gust = gust_speed[gust_row, min(sample, gust_speed.shape[1] - 1)]
+            along_wind = mean_speed + gust + fluctuation[0, sample, vehicle]
+            cross_wind = fluctuation[1, sample, vehicle]
             output[0, vehicle, sample] = math.sqrt(along_wind * along_wind + cross_wind * cross_wind)
             output[1, vehicle, sample] += math.atan2(cross_wind, along_wind)
-            output[2, vehicle, sample] = fluctuation[sample, 2]
-            lateral = lateral_velocity[rows[2], min(sample, lateral_velocity.shape[1] - 1)]
-            deck = deck_lateral_velocity[rows[3], min(sample, deck_lateral_velocity.shape[1] - 1)]
-            along = speed[rows[1], min(sample, speed.shape[1] - 1)] + (
-                along_wind * cosine[sample] - cross_wind * sine[sample]
-            )
-            across = (along_wind * sine[sample] + cross_wind * cosine[sample]) - lateral - deck
+            output[2, vehicle, sample] = fluctuation[2, sample, vehicle]
+            lateral = lateral_velocity[lateral_row, min(sample, lateral_velocity.shape[1] - 1)]
+            deck = deck_lateral_velocity[deck_row, min(sample, deck_lateral_velocity.shape[1] - 1)]
+            cosine_, sine_ = cosine[vehicle, sample], sine[vehicle, sample]
+            along = speed[speed_row, min(sample, speed.shape[1] - 1)] + (along_wind * cosine_ - cross_wind * sine_)
+            across = (along_wind * sine_ + cross_wind * cosine_) - lateral - deck
             output[3, vehicle, sample] = math.sqrt(along * along + across * across)
             output[4, vehicle, sample] = math.atan2(across, along)
 
@@ -688,7 +693,7 @@ class WindModel:
             _input_table(lateral_velocity, n_vehicles, n_samples, "lateral_velocity"),
             _input_table(deck_lateral_velocity, n_vehicles, n_samples, "deck_lateral_velocity"),
             _input_table(gust_speed, n_vehicles, n_samples, "gust_speed"), self._direction, self._mean_speed,
-            turbulence._spectrum_scale, turbulence._state, turbulence._term_std, OU_TIME_FACTORS, intervals, offsets,
+            turbulence._spectrum_scale, turbulence._terms, turbulence._term_std, OU_TIME_FACTORS, intervals, offsets,
             turbulence.dt, turbulence._normals.draw(count), output,
         )
         return WindSample(output[0], output[1], output[2], output[3], output[4])

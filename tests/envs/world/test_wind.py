@@ -182,11 +182,11 @@ def test_wind_model_is_deterministic_and_masked_reset_touches_only_masked_vehicl
 
     (model_a, a), (_, b) = run(3), run(3)
     assert np.array_equal(a.relative_speed, b.relative_speed) and np.array_equal(a.yaw_angle, b.yaw_angle)
-    state_before = model_a.turbulence._state.copy()
+    state_before = model_a.turbulence.state.copy()
     mask = np.zeros(8, dtype=bool)
     mask[2] = True
     model_a.reset(mask)
-    changed = np.any(model_a.turbulence._state != state_before, axis=(1, 2))
+    changed = np.any(model_a.turbulence.state != state_before, axis=(1, 2))
     assert np.array_equal(changed, mask)
 
 
@@ -233,11 +233,13 @@ def test_compiled_turbulence_kernel_equals_the_numpy_reference(n_samples):
     noise = rng.standard_normal((7, schedule[2]))
     expected_output, expected_state = advance_turbulence_numpy(state, time_scale, term_std, schedule[0], 0.005, noise,
                                                                n_samples)
-    output = np.empty((7, n_samples, 3))
-    _advance_turbulence(state, time_scale, term_std, OU_TIME_FACTORS, *schedule[:2], 0.005, noise, output)
+    # the kernel's layout has the vehicles innermost: terms (3, K, N), time scales (3, N), output (3, n, N)
+    terms, output = np.ascontiguousarray(state.transpose(1, 2, 0)), np.empty((3, n_samples, 7))
+    _advance_turbulence(terms, np.ascontiguousarray(time_scale.T), term_std, OU_TIME_FACTORS, *schedule[:2], 0.005,
+                        noise, output)
     # numpy's SIMD exp may differ from libm's in the last bit; nothing else differs
-    assert output == pytest.approx(expected_output, rel=1e-12, abs=1e-12)
-    assert state == pytest.approx(expected_state, rel=1e-12, abs=1e-12)
+    assert output.transpose(2, 1, 0) == pytest.approx(expected_output, rel=1e-12, abs=1e-12)
+    assert terms.transpose(2, 0, 1) == pytest.approx(expected_state, rel=1e-12, abs=1e-12)
 
 
 def test_call_schedule_counts_one_normal_per_update():
@@ -291,7 +293,7 @@ def test_wind_sample_kernel_matches_the_numpy_reference_over_calls():
         expected = wind_sample_numpy(STORM, reference.turbulence, heading, speed, 20, lateral, deck, gust)
         for field, values in zip(got._fields, expected, strict=True):
             assert getattr(got, field) == pytest.approx(values, rel=1e-12, abs=1e-12), field
-    assert compiled.turbulence._state == pytest.approx(reference.turbulence._state, rel=1e-12, abs=1e-12)
+    assert compiled.turbulence.state == pytest.approx(reference.turbulence.state, rel=1e-12, abs=1e-12)
 
 
 def test_wind_sample_relative_wind_agrees_with_relative_wind_of_its_own_wind():
