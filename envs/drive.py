@@ -341,6 +341,8 @@ class DriveSimulation:
         self.last_accel = np.zeros((n, 2))
         self.axle_force = np.zeros((n, self.vehicle.n_axles))
         self.wind_observation = (np.zeros(n), np.zeros(n))
+        self._no_sway = np.zeros((n, self.n_substeps))  # deck sway velocity off the bridge [m/s]
+        self._still_air = np.zeros((n, self.n_substeps, 6))  # wind loads without wind [N, N m]
         self.road = RoadProfile(self.route, n, float(self.vehicle.track_width[0]), seed=list(range(n)),
                                 common_profile=self.config.road_seed_common)
         # placeholder streams until the first reset gives every vehicle its own (per-vehicle, batch-independent)
@@ -371,8 +373,7 @@ class DriveSimulation:
             self.steps[mask] = 0
             self.last_accel[mask] = 0.0
             self.axle_force[mask] = 0.0
-            self.wind_observation[0][mask] = 0.0
-            self.wind_observation[1][mask] = 0.0
+            self.wind_observation = tuple(np.where(mask, 0.0, value) for value in self.wind_observation)
             self.road.reset(mask, [child[0] for child in children])
             self.msdv_meter.reset(mask)
             self.comfort_meter.reset(mask)
@@ -511,13 +512,10 @@ class DriveSimulation:
         elevation = self.road.elevation(axle_s)
         wheels = self._wheel_inputs(elevation, speed)
         road_z, road_zdot = wheels
-        if self.deck is not None:
-            ground_vy = self._add_deck_inputs(axle_s, speed, road_z, road_zdot)
-        else:
-            ground_vy = np.zeros((n, k))
-        aero = np.zeros((n, k, 6))
-        wind_speed = np.zeros(n)
-        wind_angle = np.zeros(n)
+        # without deck or wind the chassis reads shared zero inputs (never written: the chassis only reads them)
+        ground_vy = self._add_deck_inputs(axle_s, speed, road_z, road_zdot) if self.deck is not None else self._no_sway
+        aero = self._still_air
+        wind_speed = wind_angle = self._no_sway[:, 0]
         path = self.route.query(s_path)
         if self.wind is not None:
             heading = path.heading + self.frame[:, 2:3]

@@ -86,9 +86,7 @@ def batch_info(simulation: DriveSimulation, reason: np.ndarray | None, terms: di
             "friction": pt[:, POWERTRAIN_STATE["friction_energy"]].copy(),
             "net": simulation.net_energy(),
         },
-        "termination_reason": np.array([TERMINATION_REASONS[i] for i in (reason if reason is not None
-                                                                           else np.zeros(n, dtype=int))],
-                                       dtype=object),
+        "termination_reason": _REASON_NAMES[reason if reason is not None else np.zeros(n, dtype=np.int64)],
     }
     if simulation.sickness is not None:  # per occupant (N, M), only for the meters that are on
         if simulation.sickness.svc is not None:
@@ -101,6 +99,9 @@ def batch_info(simulation: DriveSimulation, reason: np.ndarray | None, terms: di
     if record_signals and simulation.last_occupant_table is not None:
         info["occupant_signals"] = simulation.last_occupant_table.copy()
     return info
+
+
+_REASON_NAMES = np.array(TERMINATION_REASONS, dtype=object)
 
 
 def _row(info: dict[str, Any], i: int) -> dict[str, Any]:
@@ -222,6 +223,8 @@ class DriveVectorEnv(VectorEnv):
         self.observation_space = gym.vector.utils.batch_space(self.single_observation_space, self.num_envs)
         self._roots = [np.random.SeedSequence() for _ in range(self.num_envs)]
         self._needs_reset = np.zeros(self.num_envs, dtype=bool)
+        self._every_env = np.ones(self.num_envs, dtype=bool)  # the `_key` mask of every info key (read-only)
+        self._every_env.flags.writeable = False
 
     def reset(self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None):
         """Reset every sub-environment; ``seed`` (int: env i gets seed + i, or one seed per env) restarts them."""
@@ -285,7 +288,7 @@ class DriveVectorEnv(VectorEnv):
         out: dict[str, Any] = {}
         for key, value in info.items():
             out[key] = self._masked(value) if isinstance(value, dict) else value
-            out[f"_{key}"] = np.ones(self.num_envs, dtype=bool)
+            out[f"_{key}"] = self._every_env
         return out
 
 
