@@ -562,48 +562,55 @@ def advance_modes_numpy(
     return q, q_dot, q_ddot, state
 
 
+@numba.njit(cache=True, inline="always")
+def _exact_update(transitions, noise_gains, update, mode, row, x0, x1, f0, e0, e1, e2):  # pragma: no cover
+    """Row ``row`` of x ← Φ x + G e for one mode (compiled; the three-term sums of :func:`_apply_mode_matrices`)."""
+    return (transitions[update, mode, row, 0] * x0 + transitions[update, mode, row, 1] * x1
+            + transitions[update, mode, row, 2] * f0) + (
+        noise_gains[update, mode, row, 0] * e0 + noise_gains[update, mode, row, 1] * e1
+        + noise_gains[update, mode, row, 2] * e2
+    )
+
+
 @numba.njit(cache=True)
 def _advance_realisation(
-    state, noise, update_counts, transitions, noise_gains, hermite_basis, mode_constants, interpolate, modal,
+    state, noise, realisation, update_counts, transitions, noise_gains, hermite_basis, mode_constants, interpolate,
+    modal,
 ):  # pragma: no cover - compiled; checked against advance_modes_numpy
-    """Compiled :func:`advance_modes_numpy` for one realisation: ``state`` (M, 3) is advanced in place.
+    """Compiled :func:`advance_modes_numpy` for realisation r: ``state[r]`` (M, 3) is advanced in place.
 
-    ``noise`` is (U, M, 3). If ``interpolate``, ``modal`` (3, M, n) receives c q, c q̇, c q̈ at the samples;
+    ``noise[r]`` is (U, M, 3). If ``interpolate``, ``modal`` (3, M, n) receives c q, c q̇, c q̈ at the samples;
     otherwise only the exact updates run (the state, and so every later sample, is the same either way). The
-    sample loop is innermost and branch-free, over contiguous rows, so that LLVM vectorises it.
+    sample loop reads only contiguous rows and loop-invariant scalars (no views, no per-sample constant loads).
     """
-    omega_squared, damping, scale = mode_constants[0], mode_constants[1], mode_constants[2]
-    start, end = np.empty(3), np.empty(3)
-    for mode in range(state.shape[0]):
-        for i in range(3):
-            start[i] = state[mode, i]
-        w2, c, gain_out = omega_squared[mode], damping[mode], scale[mode]
+    for mode in range(state.shape[1]):
+        x0, x1, f0 = state[realisation, mode, 0], state[realisation, mode, 1], state[realisation, mode, 2]
+        w2, c, gain_out = mode_constants[0, mode], mode_constants[1, mode], mode_constants[2, mode]
         first = 0
         for update in range(update_counts.size):
-            for i in range(3):
-                phi, gain, e = transitions[update, mode, i], noise_gains[update, mode, i], noise[update, mode]
-                end[i] = (phi[0] * start[0] + phi[1] * start[1] + phi[2] * start[2]) + (
-                    gain[0] * e[0] + gain[1] * e[1] + gain[2] * e[2]
-                )
+            e0, e1, e2 = (noise[realisation, update, mode, 0], noise[realisation, update, mode, 1],
+                          noise[realisation, update, mode, 2])
+            y0 = _exact_update(transitions, noise_gains, update, mode, 0, x0, x1, f0, e0, e1, e2)
+            y1 = _exact_update(transitions, noise_gains, update, mode, 1, x0, x1, f0, e0, e1, e2)
+            f1 = _exact_update(transitions, noise_gains, update, mode, 2, x0, x1, f0, e0, e1, e2)
+            count = update_counts[update]
             if interpolate:
-                x0, x1, f0, y0, y1, f1 = start[0], start[1], start[2], end[0], end[1], end[2]
-                start_acceleration = -w2 * x0 - c * x1 + f0
+                start_acceleration = -w2 * x0 - c * x1 + f0  # modal equation at both ends
                 end_acceleration = -w2 * y0 - c * y1 + f1
-                for sample in range(first, first + update_counts[update]):
-                    b0, b1, b2, b3 = (hermite_basis[0, sample], hermite_basis[1, sample], hermite_basis[2, sample],
-                                      hermite_basis[3, sample])
-                    q = b0 * x0 + b1 * x1 + b2 * y0 + b3 * y1
-                    q_dot = b0 * x1 + b1 * start_acceleration + b2 * y1 + b3 * end_acceleration
+                # unsigned sample indices: no negative-index wraparound, so the loop compiles to straight SIMD
+                for sample in range(np.uint64(first), np.uint64(first + count)):
+                    # cubic Hermite of (q, q̇) and of (q̇, q̈); the load f linear; q̈ = −ω² q − 2ζω q̇ + f
+                    h00, h10, h01, h11 = (hermite_basis[0, sample], hermite_basis[1, sample],
+                                          hermite_basis[2, sample], hermite_basis[3, sample])
+                    q = h00 * x0 + h10 * x1 + h01 * y0 + h11 * y1
+                    q_dot = h00 * x1 + h10 * start_acceleration + h01 * y1 + h11 * end_acceleration
                     load = hermite_basis[4, sample] * f0 + hermite_basis[5, sample] * f1
-                    q_ddot = -w2 * q - c * q_dot + load
+                    modal[2, mode, sample] = (-w2 * q - c * q_dot + load) * gain_out
                     modal[0, mode, sample] = q * gain_out
                     modal[1, mode, sample] = q_dot * gain_out
-                    modal[2, mode, sample] = q_ddot * gain_out
-            for i in range(3):
-                start[i] = end[i]
-            first += update_counts[update]
-        for i in range(3):
-            state[mode, i] = start[i]
+            x0, x1, f0 = y0, y1, f1
+            first += count
+        state[realisation, mode, 0], state[realisation, mode, 1], state[realisation, mode, 2] = x0, x1, f0
 
 
 def synthesise_numpy(
@@ -638,51 +645,60 @@ def synthesise_numpy(
 
 @numba.njit(cache=True)
 def _synthesise_vehicle(
-    modal, arc_position, speed, has_speed, mode_constants, mode_indices, bridge_length, harmonics, sums, motion,
+    modal, arc_position, speed, has_speed, vehicle, mode_constants, mode_indices, bridge_length, scratch, motion,
 ):  # pragma: no cover - compiled; checked against synthesise_numpy
-    """Compiled :func:`synthesise_numpy` for one vehicle into ``motion`` (3, n, n_axles, 3).
+    """Compiled :func:`synthesise_numpy` for vehicle v into ``motion[:, v]`` (3, n, n_axles, 3).
 
-    ``modal`` (3, M, n) holds c q, c q̇, c q̈; ``arc_position`` is (n, n_axles); ``speed`` (n,) or (1,) is ṡ.
-    sin(jθ), cos(jθ) come by recurrence from one libm sine and cosine per point; per axle, every loop but
-    those libm calls runs over the samples, contiguous and branch-free. ``harmonics`` (2, j_max + 1, n) and
-    ``sums`` (3, 3, n) are scratch. Points off the deck get exact zeros.
+    ``modal`` (3, M, n) holds c q, c q̇, c q̈ of the vehicle's realisation; ``arc_position`` is (N, n, n_axles),
+    ``speed`` (N, 1) or (N, n) is ṡ. sin(jθ), cos(jθ) come by recurrence from one libm sine and cosine per
+    point. Per axle every loop but the libm one runs over the samples, writes one row and reads a few, so
+    LLVM vectorises it. ``scratch`` is (2 (j_max + 1) + 10, n). Points off the deck get exact zeros.
     """
-    n_samples, n_axles = arc_position.shape
-    wavenumber, mode_numbers, families = mode_constants[3], mode_indices[0], mode_indices[1]
-    sines, cosines = harmonics[0], harmonics[1]
-    speed_stride = 1 if speed.size > 1 else 0
+    n_samples, n_axles = arc_position.shape[1], arc_position.shape[2]
+    n_harmonics = (scratch.shape[0] - 10) // 2  # rows: sin jθ (j < n_harmonics), cos jθ, ṡ, then 3 × 3 sums
+    cosine_row, speed_row, sums_row = n_harmonics, 2 * n_harmonics, 2 * n_harmonics + 1
+    speed_stride = 1 if speed.shape[1] > 1 else 0
+    for sample in range(n_samples):
+        scratch[speed_row, sample] = speed[vehicle, sample * speed_stride]
+        scratch[0, sample], scratch[cosine_row, sample] = 0.0, 1.0  # sin 0θ, cos 0θ
     for axle in range(n_axles):
         for sample in range(n_samples):
-            theta = np.pi * arc_position[sample, axle] / bridge_length
-            sines[1, sample], cosines[1, sample] = np.sin(theta), np.cos(theta)
-        for sample in range(n_samples):
-            sines[0, sample], cosines[0, sample] = 0.0, 1.0
-        for j in range(2, sines.shape[0]):  # sin(jθ) = sin((j−1)θ) cos θ + cos((j−1)θ) sin θ
+            theta = np.pi * arc_position[vehicle, sample, axle] / bridge_length
+            scratch[1, sample], scratch[cosine_row + 1, sample] = np.sin(theta), np.cos(theta)
+        for j in range(2, n_harmonics):  # sin(jθ) = sin((j−1)θ) cos θ + cos((j−1)θ) sin θ
             for sample in range(n_samples):
-                sines[j, sample] = sines[j - 1, sample] * cosines[1, sample] + cosines[j - 1, sample] * sines[1, sample]
-                cosines[j, sample] = (cosines[j - 1, sample] * cosines[1, sample]
-                                      - sines[j - 1, sample] * sines[1, sample])
-        sums[:] = 0.0
-        for mode in range(mode_numbers.size):
-            family, number, k = families[mode], mode_numbers[mode], wavenumber[mode]
+                scratch[j, sample] = (scratch[j - 1, sample] * scratch[cosine_row + 1, sample]
+                                      + scratch[cosine_row + j - 1, sample] * scratch[1, sample])
             for sample in range(n_samples):
-                phi = sines[number, sample]
-                x, v, a = modal[0, mode, sample], modal[1, mode, sample], modal[2, mode, sample]
-                displacement, velocity, acceleration = phi * x, phi * v, phi * a
-                if has_speed:
-                    s_dot = speed[sample * speed_stride]
-                    slope, curvature = k * cosines[number, sample], -(k * k) * phi
-                    velocity = velocity + s_dot * slope * x
-                    acceleration = acceleration + 2.0 * s_dot * slope * v + s_dot * s_dot * curvature * x
-                sums[0, family, sample] += displacement
-                sums[1, family, sample] += velocity
-                sums[2, family, sample] += acceleration
-        for quantity in range(3):
-            for family in range(3):
+                scratch[cosine_row + j, sample] = (scratch[cosine_row + j - 1, sample] * scratch[cosine_row + 1, sample]
+                                                   - scratch[j - 1, sample] * scratch[1, sample])
+        for row in range(sums_row, sums_row + 9):
+            for sample in range(n_samples):
+                scratch[row, sample] = 0.0
+        for mode in range(mode_indices.shape[1]):
+            number, cosine, k = mode_indices[0, mode], cosine_row + mode_indices[0, mode], mode_constants[3, mode]
+            u = sums_row + 3 * mode_indices[1, mode]  # rows u, u̇, ü of the mode's family
+            if has_speed:  # convective terms: φ q̇ + ṡ φ' q and φ q̈ + 2ṡ φ' q̇ + ṡ² φ'' q
                 for sample in range(n_samples):
-                    s = arc_position[sample, axle]
-                    on_deck = s >= 0.0 and s <= bridge_length
-                    motion[quantity, sample, axle, family] = sums[quantity, family, sample] if on_deck else 0.0
+                    phi, s_dot = scratch[number, sample], scratch[speed_row, sample]
+                    x, v, a = modal[0, mode, sample], modal[1, mode, sample], modal[2, mode, sample]
+                    slope, curvature = k * scratch[cosine, sample], -(k * k) * phi
+                    scratch[u, sample] += phi * x
+                    scratch[u + 1, sample] += phi * v + s_dot * slope * x
+                    scratch[u + 2, sample] += phi * a + 2.0 * s_dot * slope * v + s_dot * s_dot * curvature * x
+            else:
+                for sample in range(n_samples):
+                    phi = scratch[number, sample]
+                    scratch[u, sample] += phi * modal[0, mode, sample]
+                    scratch[u + 1, sample] += phi * modal[1, mode, sample]
+                    scratch[u + 2, sample] += phi * modal[2, mode, sample]
+        for sample in range(n_samples):
+            s = arc_position[vehicle, sample, axle]
+            on_deck = s >= 0.0 and s <= bridge_length
+            for quantity in range(3):
+                for family in range(3):
+                    value = scratch[sums_row + 3 * family + quantity, sample]
+                    motion[quantity, vehicle, sample, axle, family] = value if on_deck else 0.0
 
 
 @numba.njit(cache=True)
@@ -697,30 +713,32 @@ def _deck_step(
     state makes the exact updates alone and its vehicles' motion is zero. Each vehicle's work reads only its
     own realisation, positions and speeds, so its result does not depend on N or its place in the batch.
     """
-    n_vehicles, n_samples = arc_position.shape[0], arc_position.shape[1]
+    n_vehicles, n_samples, n_axles = arc_position.shape
     shared = state.shape[0] == 1 and n_vehicles > 1
     modal = np.empty((3, state.shape[1], n_samples))
-    harmonics = np.empty((2, mode_indices[0].max() + 1, n_samples))
-    sums = np.empty((3, 3, n_samples))
-    on_deck = np.empty(n_vehicles, dtype=np.bool_)
+    scratch = np.empty((2 * (mode_indices[0].max() + 1) + 10, n_samples))
+    on_deck = np.zeros(n_vehicles, dtype=np.bool_)
     for vehicle in range(n_vehicles):
-        on_deck[vehicle] = False
-        for point in arc_position[vehicle].flat:
-            if point >= 0.0 and point <= bridge_length:
-                on_deck[vehicle] = True
-                break
+        for sample in range(n_samples):
+            for axle in range(n_axles):
+                s = arc_position[vehicle, sample, axle]
+                on_deck[vehicle] |= s >= 0.0 and s <= bridge_length
     if shared:
-        _advance_realisation(state[0], noise[0], update_counts, transitions, noise_gains, hermite_basis,
+        _advance_realisation(state, noise, 0, update_counts, transitions, noise_gains, hermite_basis,
                              mode_constants, on_deck.any(), modal)
     for vehicle in range(n_vehicles):
         if not shared:
-            _advance_realisation(state[vehicle], noise[vehicle], update_counts, transitions, noise_gains,
-                                 hermite_basis, mode_constants, on_deck[vehicle], modal)
+            _advance_realisation(state, noise, vehicle, update_counts, transitions, noise_gains, hermite_basis,
+                                 mode_constants, on_deck[vehicle], modal)
         if on_deck[vehicle]:
-            _synthesise_vehicle(modal, arc_position[vehicle], speed[vehicle], has_speed, mode_constants,
-                                mode_indices, bridge_length, harmonics, sums, motion[:, vehicle])
+            _synthesise_vehicle(modal, arc_position, speed, has_speed, vehicle, mode_constants, mode_indices,
+                                bridge_length, scratch, motion)
         else:
-            motion[:, vehicle] = 0.0
+            for quantity in range(3):
+                for sample in range(n_samples):
+                    for axle in range(n_axles):
+                        for family in range(3):
+                            motion[quantity, vehicle, sample, axle, family] = 0.0
 
 
 def _psd_sqrt(matrices: np.ndarray) -> np.ndarray:

@@ -234,10 +234,10 @@ def test_compiled_modal_update_and_synthesis_equal_the_numpy_references():
     modal = np.empty((n_realisations, 3, n_modes, n_samples))
     skipped_state = state.copy()
     for realisation in range(n_realisations):
-        args = (noise[realisation], schedule.update_counts, schedule.transitions, schedule.noise_gains,
+        args = (noise, realisation, schedule.update_counts, schedule.transitions, schedule.noise_gains,
                 schedule.hermite_basis, deck._mode_constants)
-        _advance_realisation(state[realisation], *args, True, modal[realisation])
-        _advance_realisation(skipped_state[realisation], *args, False, np.empty((3, n_modes, n_samples)))
+        _advance_realisation(state, *args, True, modal[realisation])
+        _advance_realisation(skipped_state, *args, False, np.empty((3, n_modes, n_samples)))
     compiled = [modal[:, quantity].transpose(0, 2, 1) for quantity in range(3)]  # (R, n, M)
     for got, want in zip([*compiled, state], expected, strict=True):
         assert np.array_equal(got, want)
@@ -246,17 +246,15 @@ def test_compiled_modal_update_and_synthesis_equal_the_numpy_references():
     positions = rng.uniform(-100.0, LENGTH + 100.0, (n_realisations, n_samples, 2))
     positions[0, :3, 0] = [0.0, LENGTH, 2500.0]
     speed = rng.uniform(5.0, 30.0, (n_realisations, n_samples))
-    harmonics = np.empty((2, deck.modes.number.max() + 1, n_samples))
-    sums = np.empty((3, 3, n_samples))
+    scratch = np.full((2 * (deck.modes.number.max() + 1) + 10, n_samples), np.nan)
     for along_deck_speed in (speed, None):
         for shared in (False, True):
             q_set = [x[:1] for x in compiled] if shared else compiled
             want = synthesise_numpy(*q_set, deck.modes, positions, LENGTH, along_deck_speed)
             got = np.empty_like(want)
             for vehicle in range(n_realisations):
-                _synthesise_vehicle(modal[0 if shared else vehicle], positions[vehicle], speed[vehicle],
-                                    along_deck_speed is not None, deck._mode_constants, deck._mode_indices, LENGTH,
-                                    harmonics, sums, got[:, vehicle])
+                _synthesise_vehicle(modal[0 if shared else vehicle], positions, speed, along_deck_speed is not None,
+                                    vehicle, deck._mode_constants, deck._mode_indices, LENGTH, scratch, got)
             # sin/cos of numpy (SIMD) and of the compiled libm call may differ in the last bit
             np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-15 * np.abs(want).max())
             assert np.all(got[:, positions < 0] == 0) and np.all(got[:, positions > LENGTH] == 0)
