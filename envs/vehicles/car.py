@@ -560,6 +560,7 @@ _COS_STEER, _SIN_STEER, _SIN_GRADE, _FORCE_FRONT, _FORCE_REAR, _GROUND_VY, _ROLL
 _LOADS, _FX, _FRICTION = 0, 4, 8
 _FRONT_FORWARD, _OTHER_X, _TAN_FRONT, _TAN_REAR, _N_TYRE_ROWS = range(12, 17)
 _AERO = 0  # rows of the aero block: the contract's aero loads (6)
+_N_OUTPUT_ROWS = 4  # rows of the output block: heave, roll, pitch accelerations (A x + B w), then ω̇_z
 
 
 @njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
@@ -734,7 +735,7 @@ def _car_block(state, first, lanes, steer, axle_force, road_z, road_zdot, ground
             accel_y = delta_vy / dt + new_speed * new_yaw_rate
             motion[0, lane], motion[1, lane], motion[2, lane] = new_speed, new_vy, new_yaw_rate
             motion[3, lane], motion[4, lane] = accel_x, accel_y
-            outputs[11, lane] = delta_r / dt
+            outputs[3, lane] = delta_r / dt
             ride[road + 8, lane] = aero[_AERO + 2, lane]  # heave force, roll and pitch moments on the body
             ride[road + 9, lane] = lever_roll * (sprung * accel_y - aero[_AERO + 1, lane]) + aero[_AERO + 3, lane]
             ride[road + 10, lane] = cog_height * (aero[_AERO, lane] - sprung * (
@@ -757,7 +758,7 @@ def _car_block(state, first, lanes, steer, axle_force, road_z, road_zdot, ground
             out[i, k, 0], out[i, k, 1], out[i, k, 2] = motion[0, lane], motion[1, lane], motion[2, lane]
             out[i, k, 3], out[i, k, 4], out[i, k, 5] = motion[3, lane], motion[4, lane], outputs[0, lane]  # accel_cog
             out[i, k, 6], out[i, k, 7], out[i, k, 8] = ride[8, lane], ride[9, lane], motion[2, lane]  # angular vel.
-            out[i, k, 9], out[i, k, 10], out[i, k, 11] = outputs[1, lane], outputs[2, lane], outputs[11, lane]
+            out[i, k, 9], out[i, k, 10], out[i, k, 11] = outputs[1, lane], outputs[2, lane], outputs[3, lane]
             out[i, k, 12], out[i, k, 13] = ride[1, lane], ride[2, lane]  # roll, pitch
             for w in range(4):
                 out[i, k, _OUT_LOADS + w] = tyre[_LOADS + w, lane]
@@ -781,7 +782,7 @@ def _kernel_sequence(state, steer, axle_force, road_z, road_zdot, ground_vy, aer
     motion, ride, drive = np.empty((5, _LANES)), np.empty((_RIDE_U, _LANES)), np.empty((_N_DRIVE_ROWS, _LANES))
     aero_block, tyre, product = np.empty((6, _LANES)), np.empty((_N_TYRE_ROWS, _LANES)), np.empty((_N_RIDE_STATES,
                                                                                                _LANES))
-    outputs = np.empty((12, _LANES))
+    outputs = np.empty((_N_OUTPUT_ROWS, _LANES))
     for first in range(0, n_vehicles, _LANES):
         _car_block(state, first, min(_LANES, n_vehicles - first), steer, axle_force, road_z, road_zdot, ground_vy,
                    aero, grade, dt, p, static, matrices, out, motion, ride, drive, aero_block, tyre, product, outputs)
