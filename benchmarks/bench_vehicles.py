@@ -37,6 +37,7 @@ class Case:
 
 CASES = [
     Case("bus", Bus.from_config, 1, 20, 50_000),
+    Case("bus", Bus.from_config, 64, 20, 1_000_000),
     Case("bus", Bus.from_config, 256, 20, 1_000_000),
     Case("bus", Bus.from_config, 1, 1, 50_000),
     Case("bus", Bus.from_config, 256, 20, 1_000_000, path="numpy"),

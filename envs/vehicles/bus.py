@@ -25,8 +25,9 @@ Model (element lists assembled by :mod:`.multibody`, nothing hand-typed):
   ξ + t ξ̇ over the step, forces held), handling and speed by explicit Euler with the same held
   forces. Outputs are evaluated at the end of the step.
 
-Two paths compute the same numbers: :meth:`Bus.substeps` (numba, fused loop over vehicles and
-steps) and :meth:`Bus.reference_substeps` (plain numpy, vectorised over vehicles).
+Two paths compute the same numbers: :meth:`Bus.substeps` (numba: a few buses one by one, more in
+lane blocks whose innermost loops run across buses, SIMD; a bus gets the same bits either way) and
+:meth:`Bus.reference_substeps` (plain numpy, vectorised over vehicles).
 """
 
 from __future__ import annotations
@@ -43,7 +44,7 @@ from ..config import FrozenModel, load_yaml, resolve_config, tagged
 from .discretise import discretise_ramp
 from .multibody import Body, Element, LinearSystem, assemble
 from .protocol import ChassisInputs, ChassisOutputs
-from .tyres import _brush_lateral_force_unchecked, brush_lateral_force_scalar
+from .tyres import _brush_lateral_force_unchecked, brush_lateral_force_scalar, brush_lateral_force_select
 
 WHEEL_NAMES = ("front_left", "front_right", "rear_left", "rear_right")
 
@@ -627,17 +628,206 @@ def _bus_step(state, i, k, steer, axle_force_x, road_z, road_zdot, ground_vy, ae
     out[i, k, _O_SLIPS + 1] = slips[1]
 
 
-@njit(cache=True, fastmath=False, boundscheck=False)
+# ----- lane blocks: the same arithmetic as _bus_step for _LANES buses at once, innermost loops over the lanes -----
+# Work arrays are (rows, lanes): each row is contiguous over the lanes, so a loop over lanes with no calls and
+# selects instead of branches is vectorised by LLVM (SIMD lanes round each +, −, ×, ÷ and √ as the scalar code
+# does, so a bus gets the same bits wherever it sits in the batch). Rows of the motion block: v_x, v_y, ω_z; of
+# the steering block: δ, cos δ, sin δ, sin γ, F_x front, F_x rear, v_ground; of the acceleration block: a_x, a_y, ω̇_z.
+_LANES = 32  # measured at N = 256 (CPU time): 16 and 64 lanes are 5 % slower, 8 lanes twice as slow
+_MIN_LANES = 4  # from this many buses a lane block beats running them one by one
+_STEER, _COS_STEER, _SIN_STEER, _SIN_GRADE, _FX_FRONT, _FX_REAR, _GROUND_VY, _N_STEERING_ROWS = range(8)
+
+
+@njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
+def _add_gain_product_lanes(matrices, first_row, u, out, lanes):
+    """out[r, l] += Σ_j matrices[first_row + j, r] u[j, l] for r < len(out), j < _N_U and lanes l < ``lanes``.
+
+    The sums run j = 0, 1, ... in passes of _COLUMNS_PER_PASS columns, as in :func:`_add_gain_product`.
+    """
+    width = out.shape[0]
+    for j in range(first_row, first_row + _N_U, _COLUMNS_PER_PASS):
+        offset = j - first_row
+        for r in range(width):
+            m0, m1, m2, m3 = matrices[j, r], matrices[j + 1, r], matrices[j + 2, r], matrices[j + 3, r]
+            m4, m5, m6 = matrices[j + 4, r], matrices[j + 5, r], matrices[j + 6, r]
+            for lane in range(lanes):
+                out[r, lane] = ((((((out[r, lane] + m0 * u[offset, lane]) + m1 * u[offset + 1, lane])
+                                    + m2 * u[offset + 2, lane]) + m3 * u[offset + 3, lane])
+                                  + m4 * u[offset + 4, lane]) + m5 * u[offset + 5, lane]) + m6 * u[offset + 6, lane]
+
+
+@njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
+def _point_sums_lanes(matrices, column, q, out, lanes):
+    """out[c, l] = Σ_j matrices[_M_POINTS + j, column + c] q[j, l] over the 11 coordinates, c = 0..3 (lane form
+    of :func:`_point_sums`: the same sum 0 + m_0 q_0 + m_1 q_1 + ... in one expression per lane)."""
+    for c in range(4):
+        m0, m1, m2, m3 = (matrices[_M_POINTS, column + c], matrices[_M_POINTS + 1, column + c],
+                          matrices[_M_POINTS + 2, column + c], matrices[_M_POINTS + 3, column + c])
+        m4, m5, m6, m7 = (matrices[_M_POINTS + 4, column + c], matrices[_M_POINTS + 5, column + c],
+                          matrices[_M_POINTS + 6, column + c], matrices[_M_POINTS + 7, column + c])
+        m8, m9, m10 = (matrices[_M_POINTS + 8, column + c], matrices[_M_POINTS + 9, column + c],
+                       matrices[_M_POINTS + 10, column + c])
+        for lane in range(lanes):
+            out[c, lane] = ((((((((((0.0 + m0 * q[0, lane]) + m1 * q[1, lane]) + m2 * q[2, lane]) + m3 * q[3, lane])
+                                  + m4 * q[4, lane]) + m5 * q[5, lane]) + m6 * q[6, lane]) + m7 * q[7, lane])
+                              + m8 * q[8, lane]) + m9 * q[9, lane]) + m10 * q[10, lane]
+
+
+@njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
+def _held_forces_lanes(u, motion, steering, wind, matrices, s, loads, slips, tangents, accelerations, lanes):
+    """Lane form of :func:`_held_forces`: fills ``loads`` (4, lanes), ``slips`` (2, lanes), the held forces
+    ``u[_U_FORCE:]`` and ``accelerations`` (a_x, a_y, ω̇_z); ``tangents`` (2, lanes) is scratch for tan α."""
+    _point_sums_lanes(matrices, 0, u, loads, lanes)  # k_t z_contact per wheel
+    for w in range(4):  # static + tyre deflection force k_t (ξ − z_contact)
+        static, tyre = s[_S_STATIC + w], s[_S_TYRE + w]
+        for lane in range(lanes):
+            loads[w, lane] = static - loads[w, lane] + tyre * u[_U_ROAD + w, lane]
+    lf, lr, min_slip_speed = s[_LF], s[_LR], s[_MIN_SLIP_SPEED]
+    for lane in range(lanes):
+        slip_speed = max(motion[0, lane], min_slip_speed)
+        relative_vy = motion[1, lane] - steering[_GROUND_VY, lane]
+        slips[0, lane] = steering[_STEER, lane] - (relative_vy + lf * motion[2, lane]) / slip_speed
+        slips[1, lane] = -(relative_vy - lr * motion[2, lane]) / slip_speed
+    for lane in range(lanes):  # libm calls: a loop of their own, so that the loops around them vectorise
+        tangents[0, lane] = np.tan(slips[0, lane])
+        tangents[1, lane] = np.tan(slips[1, lane])
+    friction, mass, rolling_force = s[_FRICTION], s[_MASS], s[_ROLLING] * s[_MASS] * s[_GRAVITY]
+    for lane in range(lanes):
+        tan_front, tan_rear = tangents[0, lane], tangents[1, lane]
+        fy_front = (brush_lateral_force_select(tan_front, loads[0, lane], s[_S_CORNERING], friction)
+                    + brush_lateral_force_select(tan_front, loads[1, lane], s[_S_CORNERING + 1], friction))
+        fy_rear = (brush_lateral_force_select(tan_rear, loads[2, lane], s[_S_CORNERING + 2], friction)
+                   + brush_lateral_force_select(tan_rear, loads[3, lane], s[_S_CORNERING + 3], friction))
+        speed, cos_d, sin_d = motion[0, lane], steering[_COS_STEER, lane], steering[_SIN_STEER, lane]
+        fx_front = steering[_FX_FRONT, lane]
+        drag = s[_DRAG] * speed * abs(speed)
+        rolling = rolling_force if speed > 0.0 else 0.0
+        aero_x = wind[0, lane] - drag
+        specific_x = (fx_front * cos_d - fy_front * sin_d + steering[_FX_REAR, lane] + aero_x - rolling) / mass
+        accelerations[0, lane] = specific_x - s[_GRAVITY] * steering[_SIN_GRADE, lane]
+        front_lateral = fy_front * cos_d + fx_front * sin_d
+        accel_y = (front_lateral + fy_rear + wind[1, lane]) / mass  # eq. 39 with total mass
+        accelerations[1, lane] = accel_y
+        accelerations[2, lane] = (lf * front_lateral - lr * fy_rear + wind[5, lane]) / s[_YAW_INERTIA]  # eq. 40
+        u[_U_FORCE, lane] = wind[2, lane]  # Q on _FORCE_COORDINATES: heave, roll, pitch, front and rear axle roll
+        u[_U_FORCE + 1, lane] = (s[_ROLL_DEPTH] * (s[_SPRUNG] * accel_y - wind[1, lane]) + wind[3, lane]
+                                 - wind[2, lane] * s[_ROLL_DEPTH] * u[_ROLL, lane])
+        u[_U_FORCE + 2, lane] = -s[_PITCH_DEPTH] * (s[_SPRUNG] * specific_x - aero_x) + wind[4, lane]
+        u[_U_FORCE + 3, lane] = s[_HRC_F] * fy_front
+        u[_U_FORCE + 4, lane] = s[_HRC_R] * fy_rear
+
+
+@njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
+def _bus_block(state, first, lanes, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade, matrices, s,
+               out, u, new_x, q_accel, motion, steering, wind, loads, slips, tangents, accelerations, seat_sums):
+    """All substeps of buses ``first`` .. ``first + lanes - 1`` (``lanes`` ≤ _LANES), as :func:`_bus_step` does
+    for one: ``u[:_N_X]`` carries the block's ride state between substeps, ``motion`` its v_x, v_y, ω_z.
+    The remaining arguments after ``out`` are (rows, _LANES) scratch."""
+    n_steps = steer.shape[1]
+    for lane in range(lanes):
+        for j in range(_N_X):
+            u[j, lane] = state[first + lane, j]
+        for c in range(3):
+            motion[c, lane] = state[first + lane, _N_X + c]
+    for k in range(n_steps):
+        for lane in range(lanes):  # gather this substep's inputs
+            i = first + lane
+            for w in range(4):
+                u[_U_ROAD + w, lane] = road_z[i, k, w]
+                u[_U_ROAD_RATE + w, lane] = road_zdot[i, k, w]
+            for c in range(6):
+                wind[c, lane] = aero[i, k, c]
+            steering[_STEER, lane] = steer[i, k]
+            steering[_COS_STEER, lane] = np.cos(steer[i, k])
+            steering[_SIN_STEER, lane] = np.sin(steer[i, k])
+            steering[_SIN_GRADE, lane] = grade[i, k] / np.sqrt(1.0 + grade[i, k] * grade[i, k])
+            steering[_FX_FRONT, lane] = axle_force_x[i, k, 0]
+            steering[_FX_REAR, lane] = axle_force_x[i, k, 1]
+            steering[_GROUND_VY, lane] = ground_vy[i, k]
+        _held_forces_lanes(u, motion, steering, wind, matrices, s, loads, slips, tangents, accelerations, lanes)
+        for r in range(_N_X):
+            for lane in range(lanes):
+                new_x[r, lane] = 0.0
+        _add_gain_product_lanes(matrices, _M_RIDE, u, new_x, lanes)  # exact ride step x' = Φ x + Γ_ξ ξ + ... + Γ_Q Q
+        for lane in range(lanes):
+            speed, lateral, yaw_rate = motion[0, lane], motion[1, lane], motion[2, lane]
+            speed_rate = accelerations[0, lane] + lateral * yaw_rate
+            lateral_rate = accelerations[1, lane] - speed * yaw_rate
+            motion[0, lane] = max(speed + dt * speed_rate, 0.0)
+            motion[1, lane] = lateral + dt * lateral_rate
+            motion[2, lane] = yaw_rate + dt * accelerations[2, lane]
+        for j in range(_N_X):
+            for lane in range(lanes):
+                u[j, lane] = new_x[j, lane]
+        for w in range(4):  # road at the end of the step (ramp)
+            for lane in range(lanes):
+                u[_U_ROAD + w, lane] = u[_U_ROAD + w, lane] + dt * u[_U_ROAD_RATE + w, lane]
+        _held_forces_lanes(u, motion, steering, wind, matrices, s, loads, slips, tangents, accelerations, lanes)
+        for r in range(_N_Q):
+            for lane in range(lanes):
+                q_accel[r, lane] = 0.0
+        _add_gain_product_lanes(matrices, _M_ACCEL, u, q_accel, lanes)  # q̈ = A[n:] x + B[n:] [ξ, ξ̇, Q]
+        _point_sums_lanes(matrices, 4, u, seat_sums, lanes)  # (e_seat − J_seat base) q
+        _point_sums_lanes(matrices, 4, q_accel, seat_sums[4:], lanes)  # (e_seat − J_seat base) q̈
+        for lane in range(lanes):  # scatter the packed outputs
+            i = first + lane
+            out[i, k, 0], out[i, k, 1], out[i, k, 2] = motion[0, lane], motion[1, lane], motion[2, lane]
+            out[i, k, _O_ACCEL] = accelerations[0, lane] + s[_PITCH_DEPTH] * q_accel[_PITCH, lane]
+            out[i, k, _O_ACCEL + 1] = accelerations[1, lane] - s[_ROLL_DEPTH] * q_accel[_ROLL, lane]
+            out[i, k, _O_ACCEL + 2] = q_accel[0, lane]
+            out[i, k, _O_ANGULAR_VELOCITY] = u[_N_Q + _ROLL, lane]
+            out[i, k, _O_ANGULAR_VELOCITY + 1] = u[_N_Q + _PITCH, lane]
+            out[i, k, _O_ANGULAR_VELOCITY + 2] = motion[2, lane]
+            out[i, k, _O_ANGULAR_ACCEL] = q_accel[_ROLL, lane]
+            out[i, k, _O_ANGULAR_ACCEL + 1] = q_accel[_PITCH, lane]
+            out[i, k, _O_ANGULAR_ACCEL + 2] = accelerations[2, lane]
+            out[i, k, _O_ROLL] = u[_ROLL, lane]
+            out[i, k, _O_PITCH] = u[_PITCH, lane]
+            for seat in range(_N_SEATS):
+                out[i, k, _O_SEAT + seat] = seat_sums[seat, lane]
+                out[i, k, _O_SEAT_ACCEL + seat] = seat_sums[_N_SEATS + seat, lane]
+            for w in range(4):
+                out[i, k, _O_LOADS + w] = loads[w, lane]
+            out[i, k, _O_SLIPS] = slips[0, lane]
+            out[i, k, _O_SLIPS + 1] = slips[1, lane]
+    for lane in range(lanes):
+        for j in range(_N_X):
+            state[first + lane, j] = u[j, lane]
+        for c in range(3):
+            state[first + lane, _N_X + c] = motion[c, lane]
+
+
+@njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy")
 def _bus_kernel(state, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade, matrices, s, out):
-    """``n`` substeps of every bus: inputs (N, n, ...), packed outputs (N, n, 28); ``state`` advanced in place."""
+    """``n`` substeps of every bus: inputs (N, n, ...), packed outputs (N, n, 28); ``state`` advanced in place.
+
+    Fewer than _MIN_LANES buses run one by one (:func:`_bus_step`); more run in lane blocks of _LANES and one
+    block of the rest (:func:`_bus_block`). Both paths do the same operations in the same order, so a bus gets the same
+    bits whatever N is and wherever it sits in the batch.
+    """
     n_vehicles, n_steps = steer.shape
-    width = matrices.shape[1]
-    u, new_x, q_accel = np.empty(_N_U), np.empty(width), np.empty(width // 2)
-    wind, loads, slips = np.empty(6), np.empty(4), np.empty(2)
-    for i in range(n_vehicles):
-        for k in range(n_steps):
-            _bus_step(state, i, k, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade, dt, matrices, s,
-                      out, u, new_x, q_accel, wind, loads, slips)
+    if n_vehicles < _MIN_LANES:
+        width = matrices.shape[1]
+        u, new_x, q_accel = np.empty(_N_U), np.empty(width), np.empty(width // 2)
+        wind, loads, slips = np.empty(6), np.empty(4), np.empty(2)
+        for i in range(n_vehicles):
+            for k in range(n_steps):
+                _bus_step(state, i, k, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade, dt, matrices,
+                          s, out, u, new_x, q_accel, wind, loads, slips)
+        return
+    u, new_x, q_accel = np.empty((_N_U, _LANES)), np.empty((_N_X, _LANES)), np.empty((_N_Q, _LANES))
+    motion, steering, wind = np.empty((3, _LANES)), np.empty((_N_STEERING_ROWS, _LANES)), np.empty((6, _LANES))
+    loads, slips, tangents = np.empty((4, _LANES)), np.empty((2, _LANES)), np.empty((2, _LANES))
+    accelerations, seat_sums = np.empty((3, _LANES)), np.empty((2 * _N_SEATS, _LANES))
+    n_full = n_vehicles - n_vehicles % _LANES
+    for first in range(0, n_full, _LANES):
+        _bus_block(state, first, _LANES, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade,
+                   matrices, s, out, u, new_x, q_accel, motion, steering, wind, loads, slips, tangents, accelerations,
+                   seat_sums)
+    if n_full < n_vehicles:
+        _bus_block(state, n_full, n_vehicles - n_full, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero,
+                   grade, matrices, s, out, u, new_x, q_accel, motion, steering, wind, loads, slips, tangents,
+                   accelerations, seat_sums)
 
 
 @njit(cache=True, fastmath=False, boundscheck=False)

@@ -11,7 +11,9 @@ positive (leftward) force; the compendium writes the same expression with the op
 the opposite slip-angle definition. A tyre with F_z ≤ 0 has lifted off and carries no force.
 
 :func:`brush_lateral_force_scalar` is a numba kernel callable from other ``@njit`` code;
-:func:`brush_lateral_force` is the batched numpy form (the reference path).
+:func:`brush_lateral_force_select` is its branch-free twin for loops vectorised across vehicles (same
+bits, given σ = tan α so that tyres sharing a slip angle share one ``tan``); :func:`brush_lateral_force`
+is the batched numpy form (the reference path).
 """
 
 from __future__ import annotations
@@ -46,6 +48,32 @@ def brush_lateral_force_scalar(slip_angle: float, vertical_load: float, cornerin
         return force_limit if sigma > 0.0 else -force_limit
     # Pacejka brush model, parabolic pressure: F_y = 3 μ F_z θσ (1 − |θσ| + (θσ)²/3)
     return 3.0 * force_limit * theta_sigma * (1.0 - magnitude + theta_sigma * theta_sigma / 3.0)
+
+
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+def brush_lateral_force_select(tan_slip: float, vertical_load: float, cornering_stiffness: float,
+                               friction: float) -> float:
+    """:func:`brush_lateral_force_scalar` as selects, from σ = tan α: no branch, so a loop over vehicles vectorises.
+
+    Every operation is the scalar kernel's, in its order, so a tyre with F_z > 0 gets the same bits; a
+    lifted tyre (F_z ≤ 0) evaluates the formula with F_z = 1 N (no division by zero) and selects 0.
+
+    Parameters
+    ----------
+    tan_slip : float
+        σ = tan α [-] of the slip angle α [rad].
+    vertical_load, cornering_stiffness, friction : float
+        F_z [N], C_α [N/rad] and μ [-] as in :func:`brush_lateral_force_scalar`.
+    """
+    lifted = vertical_load <= 0.0
+    force_limit = friction * (1.0 if lifted else vertical_load)
+    theta_sigma = cornering_stiffness * tan_slip / (3.0 * force_limit)  # θσ, θ = C_α / (3 μ F_z)
+    magnitude = abs(theta_sigma)
+    sliding = force_limit if tan_slip > 0.0 else -force_limit  # full sliding: |σ| ≥ 1/θ
+    # Pacejka brush model, parabolic pressure: F_y = 3 μ F_z θσ (1 − |θσ| + (θσ)²/3)
+    adhesion = 3.0 * force_limit * theta_sigma * (1.0 - magnitude + theta_sigma * theta_sigma / 3.0)
+    force = sliding if magnitude >= 1.0 else adhesion
+    return 0.0 if lifted else force
 
 
 def brush_lateral_force(slip_angle, vertical_load, cornering_stiffness, friction) -> np.ndarray:

@@ -316,6 +316,59 @@ def test_compiled_path_equals_numpy_path(bus):
     np.testing.assert_array_equal(again_state, compiled_state)
 
 
+def random_inputs(rng, n, steps):
+    """Road, steering, drive/brake, ground motion, wind and grade inputs of ``n`` buses over ``steps`` substeps."""
+    nodes, slopes = random_road(rng, steps, n)
+    return ChassisInputs(
+        steer=rng.normal(scale=0.05, size=(n, steps)),
+        axle_force_x=rng.normal(scale=2e4, size=(n, steps, 2)),
+        road_z=nodes[:, :-1], road_zdot=slopes,
+        ground_vy=rng.normal(scale=0.2, size=(n, steps)),
+        aero=rng.normal(scale=[500, 2e3, 1e3, 3e3, 2e3, 2e3], size=(n, steps, 6)),
+        grade=rng.normal(scale=0.03, size=(n, steps)),
+    )
+
+
+def test_lane_blocks_equal_numpy_path_with_sliding_tyres(bus):
+    """N = 37 runs full lane blocks and a remainder block (not the one-by-one path of small N): numpy agrees."""
+    rng = np.random.default_rng(8)
+    n, steps = 37, 12
+    inputs = random_inputs(rng, n, steps)
+    inputs.steer[:5] = 0.4  # hard lock at speed: these front tyres slide (|θσ| ≥ 1)
+    state = bus.initial_state(n, rng.uniform(0, 30, size=n))
+    state[:5, 22] = 25.0
+    compiled_state, compiled = bus.substeps(state, inputs, DT, steps)
+    numpy_state, reference = bus.reference_substeps(state, inputs, DT, steps)
+    limit = bus.params.tyre_friction * reference.wheel_loads[:5, :, :2]  # μ F_z
+    theta_sigma = bus.params.front_axle.cornering_stiffness * np.tan(reference.slip_angles[:5, :, :1]) / (3 * limit)
+    assert np.mean(np.abs(theta_sigma) >= 1.0) > 0.5  # most of these front-tyre steps are in full sliding
+    np.testing.assert_allclose(compiled_state, numpy_state, rtol=1e-12, atol=1e-12)
+    for name in compiled.field_names():
+        expected = getattr(reference, name)
+        tolerance = 1e-12 * (np.abs(expected).max() + 1)
+        np.testing.assert_allclose(getattr(compiled, name), expected, rtol=1e-12, atol=tolerance, err_msg=name)
+
+
+@pytest.mark.parametrize(("n", "position"), [(1, 0), (3, 2), (7, 3), (37, 0), (37, 19), (37, 36), (64, 40)])
+def test_a_bus_gets_the_same_bits_whatever_n_and_wherever_it_sits(bus, n, position):
+    """One bus's inputs among others' random ones: its state and outputs equal, to the bit, those it gets alone."""
+    steps = 9
+    own = random_inputs(np.random.default_rng(3), 1, steps)
+    own_state = bus.initial_state(1, 17.0)
+    own_state[0, :22] = np.random.default_rng(4).normal(scale=1e-3, size=22)
+    alone_state, alone = bus.substeps(own_state, own, DT, steps)
+    rng = np.random.default_rng(100 + n + position)
+    inputs = random_inputs(rng, n, steps)
+    state = bus.initial_state(n, rng.uniform(0, 30, size=n))
+    for name, value in vars(own).items():
+        getattr(inputs, name)[position] = value[0]
+    state[position] = own_state[0]
+    batch_state, batch = bus.substeps(state, inputs, DT, steps)
+    np.testing.assert_array_equal(batch_state[position], alone_state[0])
+    for name in alone.field_names():
+        np.testing.assert_array_equal(getattr(batch, name)[position], getattr(alone, name)[0], err_msg=name)
+
+
 def test_bad_inputs_and_configs_are_named(bus, tmp_path):
     with pytest.raises(ValueError, match="road_z"):
         bus.substep(bus.initial_state(1, 1.0), ChassisInputs.zeros(1, 2, 3), DT)

@@ -1,10 +1,13 @@
 """Brush tyre: closed-form limits and an independent integration over the contact patch."""
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from kinetosis.envs.vehicles.tyres import brush_lateral_force, brush_lateral_force_scalar
+from kinetosis.envs.vehicles.tyres import brush_lateral_force, brush_lateral_force_scalar, brush_lateral_force_select
+from numba import njit
 from scipy.integrate import quad
 
 C_ALPHA = 250e3  # N/rad
@@ -83,3 +86,25 @@ def test_bad_arguments_are_named(kwargs, message):
     arguments = {"slip_angle": 0.01, "vertical_load": F_Z, "cornering_stiffness": C_ALPHA, "friction": MU} | kwargs
     with pytest.raises(ValueError, match=message):
         brush_lateral_force(**arguments)
+
+
+@njit(fastmath=False, error_model="numpy")
+def _select_over_lanes(tan_slip, loads, stiffness, friction, out):
+    """brush_lateral_force_select in a loop LLVM vectorises (SIMD lanes), as the bus's lane blocks call it."""
+    for lane in range(out.shape[0]):
+        out[lane] = brush_lateral_force_select(tan_slip[lane], loads[lane], stiffness, friction)
+
+
+@settings(max_examples=50, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(1, 41))
+def test_select_twin_gives_the_scalar_kernels_bits_in_every_regime(seed, n):
+    """Branch-free twin == scalar kernel to the bit: adhesion, full sliding (both signs) and lift-off."""
+    rng = np.random.default_rng(seed)
+    slips = rng.choice([-1.0, 1.0], size=n) * rng.uniform(0.0, 0.6, size=n) * rng.choice([1e-3, 1.0], size=n)
+    loads = rng.choice([-1.0, 0.0, 1.0], size=n, p=[0.15, 0.1, 0.75]) * rng.uniform(1.0, 60e3, size=n)
+    out = np.empty(n)
+    tangents = np.array([math.tan(a) for a in slips])  # libm's tan, as in the kernels (numpy's SIMD tan may differ)
+    _select_over_lanes(tangents, loads, C_ALPHA, MU, out)
+    expected = [brush_lateral_force_scalar(a, f, C_ALPHA, MU) for a, f in zip(slips, loads, strict=True)]
+    np.testing.assert_array_equal(out, expected)
+    assert np.all(out[loads <= 0.0] == 0.0)
