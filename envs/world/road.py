@@ -17,15 +17,28 @@ Model (spec/excitation.md, "Road roughness"):
 * Surface changes: the amplitude gain sqrt(G_d(n0)) ramps linearly over ``transition_length`` (5 m by
   default) centred on each join where the surface changes.
 
-Online evaluation: each vehicle keeps a window of two consecutive chunks of ``chunk_length`` (128 m) on a
-``grid_spacing`` grid (0.05 m, Nyquist 10 cycles/m, about 7 points per wavelength at 2.83 cycles/m) holding
-z and dz/ds for both tracks; a chunk is evaluated for all vehicles that need it in one matrix product
-(harmonics x grid phasors), in fixed 16-row slices so that a vehicle's values never depend on which other
-vehicles were refreshed with it. Queries between grid points use cubic Hermite interpolation with the exact
-slopes (amplitude error < 0.2 % at 2.83 cycles/m). The rear axle sees the front track delayed by the wheelbase:
-query the same profile at s − wheelbase; all positions asked for one vehicle in one call must lie within one
-chunk length of each other. Negative s (the rear axle before the route start) is fine: the profile extends
-past both ends with the end segments' surfaces.
+Online evaluation: each vehicle keeps two chunks of ``chunk_length`` (128 m) holding z and dz/ds of both
+tracks on a ``grid_spacing`` grid (0.05 m, Nyquist 10 cycles/m, about 7 points per wavelength at
+2.83 cycles/m), chunk c in slot c mod 2, so that a window moving on never copies. Queries between grid points
+use cubic Hermite interpolation with the exact slopes (amplitude error (k h)^4 / 384 < 0.2 % at
+2.83 cycles/m). A chunk is evaluated per vehicle in one compiled pass (:func:`_chunk_kernel`; its numpy
+reference is :meth:`RoadProfile._fill_chunks_numpy`, equal to the bit):
+
+* Multi-resolution: harmonic i is summed on the coarsest of the grids h, 2 h, ..., 16 h with
+  n_i h_level <= n_H h, so its Hermite amplitude error stays within the top harmonic's on the fine grid;
+  the low harmonics (seven eighths of them) cost 2-16 times fewer points (174 k harmonic-points per chunk
+  instead of 655 k). Each level's values are carried to the next finer grid by its own cubic Hermite
+  interpolant, which the finer Hermite reproduces exactly (cubics are Hermite-exact), so the fine grid holds
+  the sum of all levels and a query reads one grid.
+* Block rotation: on each level, block b of B = ``_BLOCK_POINTS`` points starts from the harmonics' complex
+  amplitudes at the chunk start rotated by a precomputed e^{iω h B b}, then adds Re(c_b e^{iω h j}) harmonic
+  by harmonic against a small (H x B) cos/sin table that stays in cache, vectorised along the block's points
+  (no BLAS: a vehicle's values depend only on its phases and the chunk index, never on the batch).
+* The surface gain sqrt(G_d(n0)) multiplies the fine grid's values (product rule for the slope).
+
+The rear axle sees the front track delayed by the wheelbase: query the same profile at s − wheelbase; all
+positions asked for one vehicle in one call must lie within one chunk length of each other. Negative s (the
+rear axle before the route start) is fine: the profile extends past both ends with the end segments' surfaces.
 """
 
 from __future__ import annotations
@@ -42,8 +55,10 @@ from pydantic import Field, PositiveFloat, model_validator
 from scipy.special import k1
 
 SeedLike = int | np.random.SeedSequence | np.random.Generator | None
-_SLICE_ROWS = 16
 _EMPTY_CHUNK = np.iinfo(np.int64).min // 4
+_LEVEL_FACTOR = 2  # each coarser grid is this many times wider than the next finer one
+_LEVELS = 5  # grids of spacing h, 2 h, 4 h, 8 h, 16 h
+_BLOCK_POINTS = 128  # grid points per rotation block: the (H, B) cos/sin tables stay in L2
 
 
 class RoughSection(FrozenModel):
@@ -186,14 +201,18 @@ class RoadProfile:
         _require(int(n_harmonics) >= 16, "n_harmonics", n_harmonics, ">= 16")
         finest = 0.25 / band_high
         _require(0 < grid_spacing <= finest, "grid_spacing", grid_spacing, f"in (0, {finest:.3g}] m")
-        _require(chunk_length >= 16 * grid_spacing, "chunk_length", chunk_length, f">= {16 * grid_spacing} m")
+        coarsest = _LEVEL_FACTOR ** (_LEVELS - 1)
+        _require(chunk_length >= coarsest * grid_spacing, "chunk_length", chunk_length,
+                 f">= {coarsest * grid_spacing} m")
         _require(transition_length >= 0, "transition_length", transition_length, ">= 0 m")
         self.route = route
         self.n_vehicles = int(n_vehicles)
         self.track_width = float(track_width)
         self.common_profile = bool(common_profile)
         self.grid_spacing = float(grid_spacing)
-        self.points_per_chunk = int(round(chunk_length / grid_spacing))
+        # a whole number of the coarsest grid's cells per chunk, so that the three grids share the chunk ends
+        self.points_per_chunk = coarsest * max(1, int(round(chunk_length / (coarsest * grid_spacing))))
+        """Fine-grid cells per chunk K (the chunk has K + 1 fine grid points)."""
         self.chunk_length = self.points_per_chunk * self.grid_spacing
 
         edges = np.geomspace(band_low, band_high, int(n_harmonics) + 1)
@@ -206,14 +225,21 @@ class RoadProfile:
         self._amplitude_mean = envelopment * np.sqrt(2.0 * bin_power * (1.0 + rho) / 2.0)  # S_m = S(1+ρ)/2
         self._amplitude_half = envelopment * np.sqrt(2.0 * bin_power * (1.0 - rho) / 2.0)  # S_h = S(1−ρ)/2
         self._wavenumber = 2.0 * np.pi * self.frequencies  # [rad/m]
-        phase_step = self._wavenumber[:, None] * (self.grid_spacing * np.arange(self.points_per_chunk + 1))[None, :]
-        self._grid_phasors = np.concatenate([np.cos(phase_step), np.sin(phase_step)])  # (2H, K+1)
+        self._build_levels()
         self._gain_breaks, self._gain_values = self._gain_table(float(transition_length))
+        # slope of each piece between breakpoints, then 0 beyond the last one
+        self._gain_slopes = np.append(np.diff(self._gain_values) / np.maximum(np.diff(self._gain_breaks), 1e-300), 0.0)
 
         self._phase_mean = np.zeros((self.n_vehicles, int(n_harmonics)))
         self._phase_half = np.zeros((self.n_vehicles, int(n_harmonics)))
-        self._first_chunk = np.full(self.n_vehicles, _EMPTY_CHUNK, dtype=np.int64)
-        self._buffer = np.zeros((self.n_vehicles, 4, 2 * (self.points_per_chunk + 1)))
+        self._phasors = np.zeros((4, self.n_vehicles, int(n_harmonics)))
+        """a e^{−iφ} per vehicle and harmonic: Re and Im of the mean track's, then of the half-difference's."""
+        self._slot_chunk = np.full((self.n_vehicles, 2), _EMPTY_CHUNK, dtype=np.int64)
+        """Chunk index held by each vehicle's two slots (chunk c in slot c mod 2)."""
+        self._buffer = np.zeros((self.n_vehicles, 2 * (self.points_per_chunk + 1), 4))
+        """Per vehicle, slot 0's then slot 1's fine grid of (z_L, z_R, dz_L/ds, dz_R/ds), interleaved per point."""
+        self._missing_vehicle = np.empty(2 * self.n_vehicles, dtype=np.int64)
+        self._missing_chunk = np.empty(2 * self.n_vehicles, dtype=np.int64)
         self.reset(np.ones(self.n_vehicles, dtype=bool), self._initial_seeds(seed))
 
     # ----------------------------------------------------------------- seeding
@@ -249,7 +275,37 @@ class RoadProfile:
             phases = np.stack(draws)
             self._phase_mean[chosen] = phases[:, 0]
             self._phase_half[chosen] = phases[:, 1]
-        self._first_chunk[chosen] = _EMPTY_CHUNK
+            # a e^{i(ω x − φ)} = (a e^{−iφ}) e^{iωx}: the phase part once per episode
+            self._phasors[0, chosen] = self._amplitude_mean * np.cos(phases[:, 0])
+            self._phasors[1, chosen] = -self._amplitude_mean * np.sin(phases[:, 0])
+            self._phasors[2, chosen] = self._amplitude_half * np.cos(phases[:, 1])
+            self._phasors[3, chosen] = -self._amplitude_half * np.sin(phases[:, 1])
+        self._slot_chunk[chosen] = _EMPTY_CHUNK
+
+    def _build_levels(self) -> None:
+        """Assign each harmonic to a grid and build the block phasor tables of :func:`_chunk_kernel`.
+
+        Harmonic i goes to the coarsest grid h F^level (F = ``_LEVEL_FACTOR``) with n_i h F^level <= n_H h: its
+        cubic-Hermite error (k h_level)^4 / 384 is then at most the top harmonic's on the fine grid.
+        """
+        factors = _LEVEL_FACTOR ** np.arange(_LEVELS)
+        level_of = (self.frequencies[:, None] * factors[None, :] <= self.frequencies[-1]).sum(axis=1) - 1
+        levels = [level for level in range(_LEVELS) if (level_of == level).any()]
+        members = [np.flatnonzero(level_of == level) for level in levels]
+        self._level_first = np.array([m[0] for m in members], dtype=np.int64)
+        """First harmonic of each grid level (fine first; a level's harmonics are contiguous)."""
+        self._level_stop = np.array([m[-1] + 1 for m in members], dtype=np.int64)
+        self._level_spacing = self.grid_spacing * factors[levels].astype(float)
+        """Grid spacing of each level [m]."""
+        self._level_points = self.points_per_chunk // factors[levels]
+        """Cells per chunk of each level."""
+        harmonic_spacing = self.grid_spacing * factors[level_of].astype(float)
+        block_step = self._wavenumber * harmonic_spacing  # ω_i h_level(i) [rad per grid point]
+        block_angle = block_step[:, None] * np.arange(_BLOCK_POINTS)[None, :]
+        self._block_cos, self._block_sin = np.cos(block_angle), np.sin(block_angle)  # (H, B)
+        n_blocks = -(-(self.points_per_chunk + 1) // _BLOCK_POINTS)
+        rotation_angle = (_BLOCK_POINTS * np.arange(n_blocks))[:, None] * block_step[None, :]
+        self._rotation_cos, self._rotation_sin = np.cos(rotation_angle), np.sin(rotation_angle)  # (blocks, H)
 
     # ----------------------------------------------------------------- surface level
     def _gain_table(self, transition_length: float) -> tuple[np.ndarray, np.ndarray]:
@@ -266,86 +322,102 @@ class RoadProfile:
         return np.array(breaks), np.array(values)
 
     def gain(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Amplitude gain sqrt(G_d(n0)) [m^1.5] and its derivative along s [m^0.5] at positions ``s`` [m]."""
+        """Amplitude gain sqrt(G_d(n0)) [m^1.5] and its derivative along s [m^0.5] at positions ``s`` [m].
+
+        Piecewise linear between the breakpoints, constant before the first and after the last; the same
+        operations as :func:`_chunk_kernel`'s walk along the grid.
+        """
         s = np.asarray(s, dtype=float)
-        value = np.interp(s, self._gain_breaks, self._gain_values)
-        # slope of each piece between breakpoints, then 0 beyond the last one
-        piece_slope = np.append(np.diff(self._gain_values) / np.maximum(np.diff(self._gain_breaks), 1e-300), 0.0)
-        cell = np.searchsorted(self._gain_breaks, s, side="right") - 1
-        return value, np.where(cell >= 0, piece_slope[np.maximum(cell, 0)], 0.0)
+        piece = np.searchsorted(self._gain_breaks, s, side="right") - 1
+        inside = piece >= 0
+        index = np.maximum(piece, 0)
+        slope = self._gain_slopes[index]
+        value = self._gain_values[index] + slope * (s - self._gain_breaks[index])
+        return np.where(inside, value, self._gain_values[0]), np.where(inside, slope, 0.0)
 
     # ----------------------------------------------------------------- chunks
-    def _evaluate_chunks(self, vehicles: np.ndarray, chunks: np.ndarray) -> np.ndarray:
-        """z_L, z_R, dz_L/ds, dz_R/ds on the grid of chunk ``chunks[p]`` for vehicle ``vehicles[p]``: (P, 4, K+1)."""
+    def _chunk_phasors(self, chunks: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Start x0 [m] of each chunk and cos, sin of ω x0 per harmonic, (P,) and (P, H) twice (both paths)."""
         start = chunks * self.chunk_length
-        # phase of each harmonic at the chunk start: ω x0 − φ
-        base = self._wavenumber[None, :] * start[:, None]
-        mean = self._amplitude_mean * np.exp(1j * (base - self._phase_mean[vehicles]))
-        half = self._amplitude_half * np.exp(1j * (base - self._phase_half[vehicles]))
-        left, right = mean + half, mean - half  # z_L = z_m + z_h, z_R = z_m − z_h
-        slope = 1j * self._wavenumber  # d/dx of e^{iωx}
-        coefficients = np.stack([left, right, slope * left, slope * right], axis=1).reshape(-1, self._wavenumber.size)
-        rows = coefficients.shape[0]
-        padded = -(-rows // _SLICE_ROWS) * _SLICE_ROWS
-        real_form = np.zeros((padded, 2 * self._wavenumber.size))
-        real_form[:rows] = np.concatenate([coefficients.real, -coefficients.imag], axis=1)  # Re(c e^{iθ})
-        values = np.matmul(real_form.reshape(-1, _SLICE_ROWS, real_form.shape[1]), self._grid_phasors)
-        unit = values.reshape(padded, -1)[:rows].reshape(len(vehicles), 4, -1)
+        angle = self._wavenumber[None, :] * start[:, None]
+        return start, np.cos(angle), np.sin(angle)
 
-        grid = start[:, None] + self.grid_spacing * np.arange(self.points_per_chunk + 1)[None, :]
+    def _fill_chunks(self, vehicles: np.ndarray, chunks: np.ndarray) -> None:
+        """Evaluate chunk ``chunks[p]`` of vehicle ``vehicles[p]`` into its slot, compiled (:func:`_chunk_kernel`)."""
+        start, cos_start, sin_start = self._chunk_phasors(chunks)
+        _chunk_kernel(vehicles, chunks, start, cos_start, sin_start, self._phasors, self._wavenumber,
+                      self._block_cos, self._block_sin, self._rotation_cos, self._rotation_sin, self._level_first,
+                      self._level_stop, self._level_spacing, self._level_points, self._gain_breaks,
+                      self._gain_values, self._gain_slopes, self._buffer)
+        self._slot_chunk[vehicles, chunks & 1] = chunks
+
+    def _fill_chunks_numpy(self, vehicles: np.ndarray, chunks: np.ndarray) -> None:
+        """The numpy reference of :meth:`_fill_chunks`: the same operations in the same order, to the bit."""
+        start, cos_start, sin_start = self._chunk_phasors(chunks)
+        mean_re, mean_im, half_re, half_im = self._phasors[:, vehicles]
+        # (a e^{−iφ}) e^{iω x0}, then z_L = z_m + z_h, z_R = z_m − z_h
+        m_re, m_im = mean_re * cos_start - mean_im * sin_start, mean_re * sin_start + mean_im * cos_start
+        h_re, h_im = half_re * cos_start - half_im * sin_start, half_re * sin_start + half_im * cos_start
+        left_re, left_im, right_re, right_im = m_re + h_re, m_im + h_im, m_re - h_re, m_im - h_im
+        w = self._wavenumber
+        # rows z_L, z_R, dz_L/ds, dz_R/ds: d/dx of c e^{iωx} is (iω c) e^{iωx}
+        real = np.stack([left_re, right_re, -w * left_im, -w * right_im], axis=1)  # (P, 4, H)
+        imag = np.stack([left_im, right_im, w * left_re, w * right_re], axis=1)
+        coarser = None
+        for level in range(self._level_first.size - 1, -1, -1):  # coarsest first, each added into the next finer
+            harmonics = slice(self._level_first[level], self._level_stop[level])
+            points = self._level_points[level] + 1
+            n_blocks = -(-points // _BLOCK_POINTS)
+            turn_cos, turn_sin = self._rotation_cos[:n_blocks, harmonics], self._rotation_sin[:n_blocks, harmonics]
+            re, im = real[:, :, None, harmonics], imag[:, :, None, harmonics]
+            block_re, block_im = re * turn_cos - im * turn_sin, re * turn_sin + im * turn_cos  # (P, 4, blocks, H_l)
+            total = np.zeros(block_re.shape[:3] + (_BLOCK_POINTS,))
+            for k, harmonic in enumerate(range(harmonics.start, harmonics.stop)):
+                cos_j, sin_j = self._block_cos[harmonic], self._block_sin[harmonic]
+                total += block_re[..., k, None] * cos_j - block_im[..., k, None] * sin_j
+            unit = total.reshape(len(vehicles), 4, -1)[:, :, :points]
+            if coarser is not None:  # the coarser level's Hermite cubic at this level's points
+                ratio = (points - 1) // (coarser.shape[2] - 1)
+                j = np.arange(points)
+                cell = np.minimum(j // ratio, coarser.shape[2] - 2)
+                t = (j - cell * ratio) / ratio
+                value, slope = _hermite_numpy(t, coarser[:, :, cell], coarser[:, :, cell + 1],
+                                              self._level_spacing[level + 1])
+                unit = unit + np.concatenate([value, slope], axis=1)
+            coarser = unit
+        grid = start[:, None] + self.grid_spacing * np.arange(self.points_per_chunk + 1)
         gain, gain_slope = self.gain(grid)
-        out = np.empty_like(unit)
-        out[:, :2] = gain[:, None] * unit[:, :2]
-        out[:, 2:] = gain[:, None] * unit[:, 2:] + gain_slope[:, None] * unit[:, :2]  # (g z)' = g z' + g' z
-        return out
-
-    def _cover(self, lowest: np.ndarray, highest: np.ndarray) -> None:
-        """Make every vehicle's two-chunk window cover chunks [lowest, highest]."""
-        stale = (lowest < self._first_chunk) | (highest > self._first_chunk + 1)
-        if not stale.any():
-            return
-        vehicles = np.flatnonzero(stale)
-        old_first, new_first = self._first_chunk[vehicles], lowest[vehicles]
-        width = self.points_per_chunk + 1
-        old = self._buffer[vehicles].reshape(len(vehicles), 4, 2, width).copy()
-        new = np.empty_like(old)
-        missing_vehicle, missing_slot = [], []
-        for slot in (0, 1):
-            chunk = new_first + slot
-            for old_slot in (0, 1):
-                reuse = chunk == old_first + old_slot
-                new[reuse, :, slot] = old[reuse, :, old_slot]
-            fresh = (chunk != old_first) & (chunk != old_first + 1)
-            missing_vehicle.append(np.flatnonzero(fresh))
-            missing_slot.append(np.full(fresh.sum(), slot))
-        rows, slots = np.concatenate(missing_vehicle), np.concatenate(missing_slot)
-        if rows.size:
-            new[rows, :, slots] = self._evaluate_chunks(vehicles[rows], new_first[rows] + slots)
-        self._buffer[vehicles] = new.reshape(len(vehicles), 4, -1)
-        self._first_chunk[vehicles] = new_first
+        out = np.empty((len(vehicles), self.points_per_chunk + 1, 4))
+        out[..., 0] = gain * unit[:, 0]
+        out[..., 1] = gain * unit[:, 1]
+        out[..., 2] = gain * unit[:, 2] + gain_slope * unit[:, 0]  # (g z)' = g z' + g' z
+        out[..., 3] = gain * unit[:, 3] + gain_slope * unit[:, 1]
+        self._buffer.reshape(self.n_vehicles, 2, -1, 4)[vehicles, chunks & 1] = out
+        self._slot_chunk[vehicles, chunks & 1] = chunks
 
     def elevation(self, s: np.ndarray) -> RoadElevation:
         """Left/right elevation [m] and slope dz/ds [-] at arc lengths ``s`` [m] of shape (N,) or (N, k).
 
         Positions of one vehicle in one call must lie within :attr:`chunk_length` of each other (e.g. the
-        front and rear axles over the physics samples of one policy step). Two compiled passes (the chunk
-        window of every vehicle, then the Hermite evaluation); :meth:`elevation_numpy` is their reference.
+        front and rear axles over the physics samples of one policy step). Compiled passes (the chunk window of
+        every vehicle and the chunks it lacks, their evaluation if any, then the Hermite evaluation);
+        :meth:`elevation_numpy` is their reference.
         """
         s = np.asarray(s, dtype=float)
         if s.ndim < 1 or s.shape[0] != self.n_vehicles:
             _require(False, "s", f"shape {s.shape}", f"leading axis {self.n_vehicles}")
         flat = s.reshape(self.n_vehicles, -1)
-        lowest = np.empty(self.n_vehicles, dtype=np.int64)
-        highest = np.empty(self.n_vehicles, dtype=np.int64)
-        finite, spread = _chunk_window(flat, self.chunk_length, lowest, highest)
+        finite, spread, missing = _chunk_window(flat, self.chunk_length, self._slot_chunk, self._missing_vehicle,
+                                                self._missing_chunk)
         _require(finite, "s", "non-finite values", "finite arc lengths [m]")
         if spread > 1:  # the message's figures only on failure: formatting them costs more than the query
             _require(False, "s", f"a vehicle's positions spanning {np.ptp(flat, axis=1).max():.1f} m",
                      f"positions of one vehicle within chunk_length = {self.chunk_length} m")
-        self._cover(lowest, highest)
+        if missing:
+            self._fill_chunks(self._missing_vehicle[:missing], self._missing_chunk[:missing])
         values = np.empty((4,) + s.shape)
-        _hermite_kernel(flat, self._buffer, self._first_chunk, self.chunk_length, self.grid_spacing,
-                        self.points_per_chunk, values.reshape(4, self.n_vehicles, -1))
+        _hermite_kernel(flat, self._buffer, self.chunk_length, self.grid_spacing, self.points_per_chunk,
+                        values.reshape(4, self.n_vehicles, -1))
         return RoadElevation(z_left=values[0], z_right=values[1], slope_left=values[2], slope_right=values[3])
 
     def elevation_numpy(self, s: np.ndarray) -> RoadElevation:
@@ -360,23 +432,23 @@ class RoadProfile:
         spread = flat.max(axis=1) - flat.min(axis=1)
         _require(bool((highest - lowest <= 1).all()), "s", f"a vehicle's positions spanning {spread.max():.1f} m",
                  f"positions of one vehicle within chunk_length = {self.chunk_length} m")
-        self._cover(lowest, highest)
+        second = np.flatnonzero(highest > lowest)
+        vehicles = np.concatenate([np.arange(self.n_vehicles), second])
+        chunks = np.concatenate([lowest, highest[second]])
+        absent = self._slot_chunk[vehicles, chunks & 1] != chunks
+        if absent.any():
+            self._fill_chunks_numpy(vehicles[absent], chunks[absent])
 
         K = self.points_per_chunk
-        offset = (flat - self._first_chunk[:, None] * self.chunk_length) / self.grid_spacing
-        cell = np.clip(np.floor(offset).astype(np.int64), 0, 2 * K - 1)
-        t = offset - cell
-        slot = cell // K
-        index = (slot * (K + 1) + cell - slot * K)[:, None, :]
-        lower = np.take_along_axis(self._buffer, index, axis=2)
-        upper = np.take_along_axis(self._buffer, index + 1, axis=2)
-        h = self.grid_spacing
-        t = t[:, None, :]
-        # cubic Hermite on (z, dz/ds) at the cell ends, value and derivative
-        z = ((1 + 2 * t) * (1 - t) ** 2 * lower[:, :2] + t**2 * (3 - 2 * t) * upper[:, :2]
-             + h * (t * (1 - t) ** 2 * lower[:, 2:] + t**2 * (t - 1) * upper[:, 2:]))
-        dz = (6 * t * (t - 1) * (lower[:, :2] - upper[:, :2]) / h
-              + (3 * t**2 - 4 * t + 1) * lower[:, 2:] + (3 * t**2 - 2 * t) * upper[:, 2:])
+        chunk = np.floor(flat / self.chunk_length).astype(np.int64)
+        offset = (flat - chunk * self.chunk_length) / self.grid_spacing  # grid position within its chunk
+        cell = np.clip(np.floor(offset).astype(np.int64), 0, K - 1)
+        t = (offset - cell)[:, None, :]
+        row = (chunk & 1) * (K + 1) + cell
+        vehicle = np.arange(self.n_vehicles)[:, None]
+        lower = self._buffer[vehicle, row].transpose(0, 2, 1)  # (N, 4, P)
+        upper = self._buffer[vehicle, row + 1].transpose(0, 2, 1)
+        z, dz = _hermite_numpy(t, lower, upper, self.grid_spacing)
         shape = s.shape
         return RoadElevation(z_left=z[:, 0].reshape(shape), z_right=z[:, 1].reshape(shape),
                              slope_left=dz[:, 0].reshape(shape), slope_right=dz[:, 1].reshape(shape))
@@ -398,15 +470,53 @@ class RoadProfile:
                                for name in RoadElevation.__dataclass_fields__))
 
 
-@numba.njit(cache=True, fastmath=False)
-def _chunk_window(flat, chunk_length, lowest, highest):
-    """Each vehicle's first and last chunk index of its positions ``flat`` (N, P), into ``lowest`` and ``highest``.
+def _hermite_numpy(t: np.ndarray, lower: np.ndarray, upper: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """Cubic Hermite value and derivative on a cell of width ``h`` [m] at fractions ``t`` (numpy :func:`_hermite`).
 
-    Returns whether every position is finite and the largest number of chunks a vehicle's positions span
-    beyond its first (``floor(min / chunk_length)`` as in :meth:`RoadProfile.elevation_numpy`).
+    ``lower`` and ``upper`` hold (z_L, z_R, dz_L/ds, dz_R/ds) of the cell ends on their axis -2; returns z and
+    dz/ds of both tracks, axis -2 of length 2.
+    """
+    z = ((1 + 2 * t) * (1 - t) ** 2 * lower[..., :2, :] + t**2 * (3 - 2 * t) * upper[..., :2, :]
+         + h * (t * (1 - t) ** 2 * lower[..., 2:, :] + t**2 * (t - 1) * upper[..., 2:, :]))
+    dz = (6 * t * (t - 1) * (lower[..., :2, :] - upper[..., :2, :]) * (1.0 / h)
+          + (3 * t**2 - 4 * t + 1) * lower[..., 2:, :] + (3 * t**2 - 2 * t) * upper[..., 2:, :])
+    return z, dz
+
+
+@numba.njit(cache=True, fastmath=False, inline="always")
+def _hermite_weights(t):
+    """The cubic Hermite basis at fraction ``t`` of a cell: value weights of z and h dz/ds at both ends, then
+    the derivative's difference factor 6 t (t − 1) and weights of dz/ds at both ends."""
+    one_minus_t = 1 - t
+    square = t * t
+    return ((1 + 2 * t) * (one_minus_t * one_minus_t), square * (3 - 2 * t), t * (one_minus_t * one_minus_t),
+            square * (t - 1), 6 * t * (t - 1), 3 * square - 4 * t + 1, 3 * square - 2 * t)
+
+
+@numba.njit(cache=True, fastmath=False, inline="always")
+def _hermite_value(w, z_lower, z_upper, dz_lower, dz_upper, h):
+    """Cubic Hermite value from the weights ``w`` of :func:`_hermite_weights` on a cell of width ``h`` [m]."""
+    return w[0] * z_lower + w[1] * z_upper + h * (w[2] * dz_lower + w[3] * dz_upper)
+
+
+@numba.njit(cache=True, fastmath=False, inline="always")
+def _hermite_slope(w, z_lower, z_upper, dz_lower, dz_upper, inverse_h):
+    """Cubic Hermite derivative from the weights ``w`` of :func:`_hermite_weights`; ``inverse_h`` = 1 / h [1/m]."""
+    return w[4] * (z_lower - z_upper) * inverse_h + w[5] * dz_lower + w[6] * dz_upper
+
+
+@numba.njit(cache=True, fastmath=False)
+def _chunk_window(flat, chunk_length, slot_chunk, missing_vehicle, missing_chunk):
+    """Check each vehicle's positions ``flat`` (N, P) and list the chunks its slots lack.
+
+    A vehicle needs chunks floor(min / chunk_length) and floor(max / chunk_length) (as in
+    :meth:`RoadProfile.elevation_numpy`); those not held by their slot (``slot_chunk`` (N, 2), chunk c in slot
+    c mod 2) go to ``missing_vehicle`` and ``missing_chunk``. Returns whether every position is finite, the
+    largest number of chunks a vehicle's positions span beyond its first, and the number of missing chunks.
     """
     finite = True
     widest = 0
+    missing = 0
     for i in range(flat.shape[0]):
         smallest, largest = flat[i, 0], flat[i, 0]
         for j in range(flat.shape[1]):
@@ -415,48 +525,165 @@ def _chunk_window(flat, chunk_length, lowest, highest):
             smallest = min(smallest, value)
             largest = max(largest, value)
         if not finite:
-            return False, 0
-        lowest[i] = np.int64(np.floor(smallest / chunk_length))
-        highest[i] = np.int64(np.floor(largest / chunk_length))
-        widest = max(widest, highest[i] - lowest[i])
-    return finite, widest
+            return False, 0, 0
+        lowest = np.int64(np.floor(smallest / chunk_length))
+        highest = np.int64(np.floor(largest / chunk_length))
+        widest = max(widest, highest - lowest)
+        if slot_chunk[i, lowest & 1] != lowest:
+            missing_vehicle[missing], missing_chunk[missing] = i, lowest
+            missing += 1
+        if highest == lowest + 1 and slot_chunk[i, highest & 1] != highest:
+            missing_vehicle[missing], missing_chunk[missing] = i, highest
+            missing += 1
+    return finite, widest, missing
 
 
 @numba.njit(cache=True, fastmath=False)
-def _hermite_kernel(flat, buffer, first_chunk, chunk_length, grid_spacing, points_per_chunk, out):
+def _chunk_kernel(vehicles, chunks, start, cos_start, sin_start, phasors, wavenumber, block_cos, block_sin,
+                  rotation_cos, rotation_sin, level_first, level_stop, level_spacing, level_points,
+                  gain_breaks, gain_values, gain_slopes, buffer):
+    """:meth:`RoadProfile._fill_chunks_numpy`'s chunk evaluation, the same operations in the same order.
+
+    For each (vehicle, chunk) pair, from the coarsest grid level to the finest: block b of B grid points starts
+    at the level's harmonics' complex rows c e^{iω h B b} (a precomputed rotation of the chunk-start amplitudes
+    c) and adds Re(c_b e^{iω h j}) = Re c_b cos(ω h j) − Im c_b sin(ω h j) harmonic by harmonic, vectorised
+    along the block's j; the coarser level's Hermite cubic is then added at the level's points. ``buffer``
+    (N, 2 (K + 1), 4) receives g z and g z' + g' z on the fine grid of the chunk's slot.
+    """
+    n_harmonics = wavenumber.size
+    block_points = block_cos.shape[1]
+    fine_points = level_points[0] + 1
+    real = np.empty((4, n_harmonics))
+    imag = np.empty((4, n_harmonics))
+    turned_re = np.empty((4, n_harmonics))
+    turned_im = np.empty((4, n_harmonics))
+    total = np.empty((4, block_points))
+    gain = np.empty(fine_points)
+    gain_slope = np.empty(fine_points)
+    unit = np.empty((4, fine_points))
+    coarser = np.empty((4, fine_points))
+    for p in range(vehicles.size):
+        v = vehicles[p]
+        for i in range(n_harmonics):
+            c, s = cos_start[p, i], sin_start[p, i]
+            # (a e^{−iφ}) e^{iω x0}, then z_L = z_m + z_h, z_R = z_m − z_h
+            m_re = phasors[0, v, i] * c - phasors[1, v, i] * s
+            m_im = phasors[0, v, i] * s + phasors[1, v, i] * c
+            h_re = phasors[2, v, i] * c - phasors[3, v, i] * s
+            h_im = phasors[2, v, i] * s + phasors[3, v, i] * c
+            left_re, left_im, right_re, right_im = m_re + h_re, m_im + h_im, m_re - h_re, m_im - h_im
+            w = wavenumber[i]
+            real[0, i], real[1, i], real[2, i], real[3, i] = left_re, right_re, -w * left_im, -w * right_im
+            imag[0, i], imag[1, i], imag[2, i], imag[3, i] = left_im, right_im, w * left_re, w * right_re
+        for level in range(level_first.size - 1, -1, -1):
+            points = level_points[level] + 1
+            for block in range((points + block_points - 1) // block_points):
+                first_point = block * block_points
+                count = min(block_points, points - first_point)
+                for i in range(level_first[level], level_stop[level]):
+                    turn_c, turn_s = rotation_cos[block, i], rotation_sin[block, i]
+                    for r in range(4):
+                        turned_re[r, i] = real[r, i] * turn_c - imag[r, i] * turn_s
+                        turned_im[r, i] = real[r, i] * turn_s + imag[r, i] * turn_c
+                total[:, :count] = 0.0
+                for i in range(level_first[level], level_stop[level]):
+                    a0, a1, a2, a3 = turned_re[0, i], turned_re[1, i], turned_re[2, i], turned_re[3, i]
+                    b0, b1, b2, b3 = turned_im[0, i], turned_im[1, i], turned_im[2, i], turned_im[3, i]
+                    for j in range(count):
+                        tc, ts = block_cos[i, j], block_sin[i, j]
+                        total[0, j] += a0 * tc - b0 * ts
+                        total[1, j] += a1 * tc - b1 * ts
+                        total[2, j] += a2 * tc - b2 * ts
+                        total[3, j] += a3 * tc - b3 * ts
+                unit[:, first_point:first_point + count] = total[:, :count]
+            if level < level_first.size - 1:  # the coarser level's Hermite cubic at this level's points
+                coarse_cells = level_points[level + 1]
+                ratio = level_points[level] // coarse_cells
+                h = level_spacing[level + 1]
+                inverse_h = 1.0 / h
+                for k in range(ratio + 1):  # sub-point k of every cell at t = k / ratio; k = ratio: the last point
+                    w = _hermite_weights(k / ratio)
+                    first_cell = coarse_cells - 1 if k == ratio else 0
+                    for cell in range(first_cell, coarse_cells):
+                        j = cell * ratio + k
+                        z_left, next_left = coarser[0, cell], coarser[0, cell + 1]
+                        z_right, next_right = coarser[1, cell], coarser[1, cell + 1]
+                        dz_left, next_dz_left = coarser[2, cell], coarser[2, cell + 1]
+                        dz_right, next_dz_right = coarser[3, cell], coarser[3, cell + 1]
+                        unit[0, j] = unit[0, j] + _hermite_value(w, z_left, next_left, dz_left, next_dz_left, h)
+                        unit[1, j] = unit[1, j] + _hermite_value(w, z_right, next_right, dz_right, next_dz_right, h)
+                        unit[2, j] = unit[2, j] + _hermite_slope(w, z_left, next_left, dz_left, next_dz_left,
+                                                                 inverse_h)
+                        unit[3, j] = unit[3, j] + _hermite_slope(w, z_right, next_right, dz_right, next_dz_right,
+                                                                 inverse_h)
+            coarser[:, :points] = unit[:, :points]
+        _grid_gain(start[p], level_spacing[0], gain_breaks, gain_values, gain_slopes, gain, gain_slope)
+        row = (chunks[p] & 1) * fine_points
+        for j in range(fine_points):
+            buffer[v, row + j, 0] = gain[j] * unit[0, j]
+            buffer[v, row + j, 1] = gain[j] * unit[1, j]
+            buffer[v, row + j, 2] = gain[j] * unit[2, j] + gain_slope[j] * unit[0, j]  # (g z)' = g z' + g' z
+            buffer[v, row + j, 3] = gain[j] * unit[3, j] + gain_slope[j] * unit[1, j]
+
+
+@numba.njit(cache=True, fastmath=False)
+def _grid_gain(start, spacing, gain_breaks, gain_values, gain_slopes, gain, gain_slope):
+    """:meth:`RoadProfile.gain` at the grid points start + spacing j into ``gain`` and ``gain_slope``.
+
+    Piecewise linear, constant before the first break; a grid inside one piece (the usual case) in one
+    branch-free pass.
+    """
+    n_breaks = gain_breaks.size
+    last = start + spacing * (gain.size - 1)
+    piece_first = piece_last = -1
+    while piece_first + 1 < n_breaks and gain_breaks[piece_first + 1] <= start:
+        piece_first += 1
+    while piece_last + 1 < n_breaks and gain_breaks[piece_last + 1] <= last:
+        piece_last += 1
+    if piece_first == piece_last:
+        if piece_first < 0:
+            gain[:] = gain_values[0]
+            gain_slope[:] = 0.0
+            return
+        value, slope, origin = gain_values[piece_first], gain_slopes[piece_first], gain_breaks[piece_first]
+        for j in range(gain.size):
+            gain[j] = value + slope * ((start + spacing * j) - origin)
+            gain_slope[j] = slope
+        return
+    piece = piece_first
+    for j in range(gain.size):
+        x = start + spacing * j
+        while piece + 1 < n_breaks and gain_breaks[piece + 1] <= x:
+            piece += 1
+        if piece >= 0:
+            gain_slope[j] = gain_slopes[piece]
+            gain[j] = gain_values[piece] + gain_slopes[piece] * (x - gain_breaks[piece])
+        else:
+            gain_slope[j], gain[j] = 0.0, gain_values[0]
+
+
+@numba.njit(cache=True, fastmath=False)
+def _hermite_kernel(flat, buffer, chunk_length, grid_spacing, points_per_chunk, out):
     """:meth:`RoadProfile.elevation_numpy`'s interpolation per position, the same operations in the same order.
 
-    ``buffer`` (N, 4, 2 (K + 1)) holds each vehicle's two-chunk window of z_L, z_R, dz_L/ds, dz_R/ds on the
-    grid; ``out`` (4, N, P) receives the same four at the positions ``flat`` (N, P).
+    ``buffer`` (N, 2 (K + 1), 4) holds each vehicle's two chunk slots of z_L, z_R, dz_L/ds, dz_R/ds on the fine
+    grid (chunk c in slot c mod 2); ``out`` (4, N, P) receives the same four at the positions ``flat`` (N, P).
     """
     h = grid_spacing
-    last_cell = 2 * points_per_chunk - 1
+    inverse_h = 1.0 / h
     for i in range(flat.shape[0]):
-        window_start = first_chunk[i] * chunk_length
         for j in range(flat.shape[1]):
-            offset = (flat[i, j] - window_start) / grid_spacing
-            cell = min(max(np.int64(np.floor(offset)), 0), last_cell)
+            chunk = np.int64(np.floor(flat[i, j] / chunk_length))
+            offset = (flat[i, j] - chunk * chunk_length) / grid_spacing
+            cell = min(max(np.int64(np.floor(offset)), 0), points_per_chunk - 1)
             t = offset - cell
-            slot = cell // points_per_chunk
-            lower = slot * (points_per_chunk + 1) + cell - slot * points_per_chunk
-            upper = lower + 1
-            one_minus_t = 1 - t
-            square = t * t
-            # cubic Hermite on (z, dz/ds) at the cell ends, value and derivative
-            value_lower = (1 + 2 * t) * (one_minus_t * one_minus_t)
-            value_upper = square * (3 - 2 * t)
-            slope_lower = t * (one_minus_t * one_minus_t)
-            slope_upper = square * (t - 1)
-            derivative_lower = 3 * square - 4 * t + 1
-            derivative_upper = 3 * square - 2 * t
-            difference_scale = 6 * t * (t - 1)
+            lower = (chunk & 1) * (points_per_chunk + 1) + cell
+            w = _hermite_weights(t)
             for side in range(2):
-                z_lower, z_upper = buffer[i, side, lower], buffer[i, side, upper]
-                dz_lower, dz_upper = buffer[i, side + 2, lower], buffer[i, side + 2, upper]
-                out[side, i, j] = (value_lower * z_lower + value_upper * z_upper
-                                   + h * (slope_lower * dz_lower + slope_upper * dz_upper))
-                out[side + 2, i, j] = (difference_scale * (z_lower - z_upper) / h
-                                       + derivative_lower * dz_lower + derivative_upper * dz_upper)
+                z_lower, z_upper = buffer[i, lower, side], buffer[i, lower + 1, side]
+                dz_lower, dz_upper = buffer[i, lower, side + 2], buffer[i, lower + 1, side + 2]
+                out[side, i, j] = _hermite_value(w, z_lower, z_upper, dz_lower, dz_upper, h)
+                out[side + 2, i, j] = _hermite_slope(w, z_lower, z_upper, dz_lower, dz_upper, inverse_h)
 
 
 def _require(condition: bool, name: str, got: object, accepted: str) -> None:

@@ -66,7 +66,7 @@ def test_road_elevation_equals_the_numpy_reference_along_a_drive(starts, speed, 
         got, expected = compiled.elevation(s), reference.elevation_numpy(s)
         for name in RoadElevation.__dataclass_fields__:
             np.testing.assert_array_equal(getattr(got, name), getattr(expected, name), err_msg=name, strict=True)
-    np.testing.assert_array_equal(compiled._first_chunk, reference._first_chunk)
+    np.testing.assert_array_equal(compiled._slot_chunk, reference._slot_chunk)
 
 
 def test_road_elevation_rejects_what_the_reference_rejects():

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from kinetosis.envs.world.road import RoadProfile, load_road_surfaces, track_coherence
+from kinetosis.envs.world.road import RoadElevation, RoadProfile, load_road_surfaces, track_coherence
 from kinetosis.envs.world.route import Route, RouteConfig
 from scipy import signal
 from scipy.special import k1
@@ -193,3 +193,63 @@ def test_bad_arguments_are_named():
         profile.elevation(np.array([[0.0, 300.0], [0.0, 1.0]]))
     with pytest.raises(ValueError, match="leading axis 2"):
         profile.elevation(np.zeros(3))
+
+
+def test_every_harmonic_stays_within_the_fine_grids_hermite_error_bound():
+    """One harmonic per vehicle (amplitude 1, phase 0, mean track only) against cos(k s) and −k sin(k s).
+
+    Cubic Hermite with exact slopes errs by at most h⁴ max|f''''| / 384 in value and √3 h³ max|f''''| / 216 in
+    slope; on the fine grid the top harmonic reaches (k_H h)⁴ / 384 ≈ 0.16 %. Every harmonic, whatever grid it
+    is summed on, must stay within that relative bound (the multi-resolution rule), across a chunk join.
+    """
+    profile = RoadProfile(straight(surface="A"), 12, 1.6, seed=0)
+    harmonics = np.linspace(0, profile.frequencies.size - 1, 12).astype(int)
+    profile._phasors[:] = 0.0
+    profile._phasors[0, np.arange(12), harmonics] = 1.0  # a e^{−iφ} = 1: z_L = z_R = g cos(k s)
+    s = np.linspace(profile.chunk_length - 20.0, profile.chunk_length + 20.0, 8001)
+    road = profile.sample(s)
+    gain = np.sqrt(16e-6)  # class A: sqrt(G_d(n0))
+    k = 2 * np.pi * profile.frequencies[harmonics][:, None]
+    top = 2 * np.pi * profile.frequencies[-1] * profile.grid_spacing
+    value_error = np.abs(road.z_left / gain - np.cos(k * s)).max(axis=1)
+    slope_error = np.abs(road.slope_left / gain + k * np.sin(k * s)).max(axis=1) / k[:, 0]
+    assert top**4 / 384 < 0.002
+    assert (value_error <= top**4 / 384 * (1 + 1e-6) + 1e-12).all(), value_error
+    assert (slope_error <= np.sqrt(3) * top**3 / 216 * (1 + 1e-6) + 1e-12).all(), slope_error
+    np.testing.assert_array_equal(road.z_left, road.z_right)
+
+
+@pytest.mark.parametrize("batch, position", [(1, 0), (7, 4), (37, 23)])
+def test_a_vehicles_road_is_bit_identical_whatever_the_batch_and_its_place_in_it(batch, position):
+    """Vehicle seeded 11 alone, 5th of 7 and 24th of 37, the others elsewhere on the route (so they refresh
+    other chunks in the same calls): the same bits along a drive that crosses surface changes and chunk joins."""
+    route = straight(400.0, "A", extra=[{"type": "straight", "length": 300.0, "surface": "E"},
+                                        {"type": "straight", "length": 500.0, "surface": "C"}])
+    seeds = [np.random.SeedSequence(100 + k) for k in range(batch)]
+    seeds[position] = np.random.SeedSequence(11)
+    profile = RoadProfile(route, batch, 1.8, seed=seeds)
+    alone = RoadProfile(route, 1, 1.8, seed=[np.random.SeedSequence(11)])
+    others = np.random.default_rng(batch).uniform(-50.0, 1100.0, batch)
+    for step in range(40):
+        front = 380.0 + 30.0 * (0.1 * step + 0.005 * np.arange(20))
+        s = np.broadcast_to(np.concatenate([front, front - 8.375]), (batch, 40)).copy()
+        s[np.arange(batch) != position] += (others[:, None] + 7.3 * step)[np.arange(batch) != position] - 380.0
+        got, expected = profile.elevation(s), alone.elevation(s[position : position + 1])
+        for name in RoadElevation.__dataclass_fields__:
+            np.testing.assert_array_equal(getattr(got, name)[position], getattr(expected, name)[0], err_msg=name)
+
+
+def test_compiled_chunk_evaluation_equals_the_numpy_reference_to_the_bit():
+    """Chunks across the gain ramps of a surface change (the grid-gain walk) and plain ones (its one-piece
+    pass), negative chunks (before the route start) included; both fill paths write the same bits."""
+    route = straight(200.0, "B", extra=[{"type": "straight", "length": 3.0, "surface": "F"},
+                                        {"type": "straight", "length": 600.0, "surface": "C"}])
+    compiled, reference = (RoadProfile(route, 4, 1.7, seed=[3, 1, 4, 1]) for _ in range(2))
+    vehicles = np.array([0, 1, 2, 3, 0, 2])
+    chunks = np.array([1, 2, -1, 7, 0, 2])
+    compiled._fill_chunks(vehicles, chunks)
+    reference._fill_chunks_numpy(vehicles, chunks)
+    np.testing.assert_array_equal(compiled._buffer, reference._buffer)
+    np.testing.assert_array_equal(compiled._slot_chunk, reference._slot_chunk)
+    gain, _ = compiled.gain(np.array([150.0, 201.5, 500.0]))
+    np.testing.assert_allclose(gain, np.sqrt([64e-6, 16384e-6, 256e-6]))  # B, F (3-m segment), C
