@@ -21,11 +21,16 @@ For every vehicle and physics sample it
 
 The meters stay the owners of their state, so ``reset(mask)``, ``msdv_squared`` and ``total_mean_square`` keep
 working and the numpy path (``occupant_motion`` + ``update``) stays the reference: the two agree to rounding
-(≈ 1e-12 relative; the sums of products are formed in another order). Each vehicle's numbers come from its own
-rows only (a loop over vehicles, no BLAS across the batch), so a vehicle gives the same bits in any batch.
+(≈ 1e-12 relative; the sums of products are formed in another order, and sin/cos of roll and pitch up to π/4 come
+from a series within an ulp of libm's). The kernel runs blocks of up to 16 vehicles with the vehicle axis innermost
+(SIMD lanes), narrower blocks with the channel axis innermost; either way each vehicle's numbers come from its own
+rows only, by the same IEEE operations in the same order (no fastmath, so no FMA; no BLAS across the batch), so a
+vehicle gives the same bits in any batch and at any place in it.
 """
 
 from __future__ import annotations
+
+import math
 
 import numba
 import numpy as np
@@ -89,92 +94,249 @@ def channel_coefficients(points: OccupantPoints, channels: np.ndarray,
     return coefficients, seat_column
 
 
-@numba.njit(cache=True)
-def _load_state(state, i, z0, z1, first):
-    """Copy vehicle ``i``'s filter state (n_sections, N, channels, 2) into columns ``first...`` of z0, z1."""
-    for s in range(state.shape[0]):
-        for c in range(state.shape[2]):
-            z0[s, first + c] = state[s, i, c, 0]
-            z1[s, first + c] = state[s, i, c, 1]
+_BLOCK = 16
+"""Vehicles per block of :func:`_chain_kernel`: its innermost loops run over them, so that they vectorise."""
+
+_SECTIONS = 4
+"""Second-order sections every channel is filtered through (ISO 2631-1 weightings have 3 or 4; pass-through pads)."""
+
+_NARROW = 8
+"""Blocks of fewer vehicles filter each vehicle's channels as a vector instead (:func:`_filter_channels`)."""
+
+_SMALL_ANGLE = np.pi / 4
+"""|angle| [rad] up to which :func:`_sin_cos` sums its series (beyond it, and for non-finite angles, libm's)."""
+
+# Taylor coefficients of sin x / x and cos x in powers of x², to x¹⁵/15! and x¹⁶/16! (Abramowitz & Stegun 4.3.65,
+# 4.3.66): at |x| ≤ π/4 the first term left off, (π/4)¹⁷/17! < 5e-17, is under half an ulp of the results
+_SIN_SERIES = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(8))
+_COS_SERIES = tuple((-1.0) ** k / math.factorial(2 * k) for k in range(9))
+
+# rows of a block's inputs (_chain_kernel), each over samples × vehicles (index j·width + lane): a_cog, then
+# a_cog + |g| u in its place; α; ω; |ω|²; roll, pitch; zeros; the sprung seats' heave accelerations
+_T, _ALPHA, _OMEGA, _OMEGA_SQUARED, _ROLL, _PITCH, _ZERO, _SEAT = 0, 3, 6, 9, 10, 11, 12, 13
+# rows of a channel's carried values over a block (_chain_kernel): the 2 states of each section, Σ a_w², y
+_TOTAL, _MEAN_SQUARE = 2 * _SECTIONS, 2 * _SECTIONS + 1
 
 
 @numba.njit(cache=True)
-def _store_state(state, i, z0, z1, first):
-    """Inverse of :func:`_load_state`."""
-    for s in range(state.shape[0]):
-        for c in range(state.shape[2]):
-            state[s, i, c, 0] = z0[s, first + c]
-            state[s, i, c, 1] = z1[s, first + c]
+def _sin_cos(angle):
+    """(sin, cos) of an angle [rad] by the series of :data:`_SIN_SERIES` and :data:`_COS_SERIES` (Horner in x²):
+    no calls, so that loops over vehicles vectorise; valid for |angle| ≤ :data:`_SMALL_ANGLE`."""
+    squared = angle * angle
+    sine = _SIN_SERIES[7]
+    for k in range(6, -1, -1):
+        sine = sine * squared + _SIN_SERIES[k]
+    cosine = _COS_SERIES[8]
+    for k in range(7, -1, -1):
+        cosine = cosine * squared + _COS_SERIES[k]
+    return sine * angle, cosine
+
+
+@numba.njit(cache=True)
+def _gravity_terms(inputs, m, gravity, sin_roll, cos_roll, sin_pitch, cos_pitch):
+    """a_cog + |g| u in place of a_cog at column m; u = (−sin θ, sin φ cos θ, cos φ cos θ) (points.gravity_up_in_body)
+    with φ the roll, θ the pitch."""
+    inputs[_T, m] = inputs[_T, m] + gravity * -sin_pitch
+    inputs[_T + 1, m] = inputs[_T + 1, m] + gravity * (sin_roll * cos_pitch)
+    inputs[_T + 2, m] = inputs[_T + 2, m] + gravity * (cos_roll * cos_pitch)
+
+
+@numba.njit(cache=True)
+def _load_vehicle(carried, i, msdv_state, comfort_state, comfort_mean_square):
+    """Vehicle ``i``'s carried values of every channel (MSDV ones, then comfort ones) into ``carried`` (10, C): the two
+    states of each of the :data:`_SECTIONS` sections, Σ a_w² (zero) and the running mean square y (zero for MSDV)."""
+    n_msdv = msdv_state.shape[2]
+    carried[:] = 0.0  # sections past a meter's own are pass-through ones, whose state stays zero
+    for s in range(msdv_state.shape[0]):
+        for c in range(n_msdv):
+            carried[2 * s, c] = msdv_state[s, i, c, 0]
+            carried[2 * s + 1, c] = msdv_state[s, i, c, 1]
+    for s in range(comfort_state.shape[0]):
+        for c in range(comfort_state.shape[2]):
+            carried[2 * s, n_msdv + c] = comfort_state[s, i, c, 0]
+            carried[2 * s + 1, n_msdv + c] = comfort_state[s, i, c, 1]
+    for c in range(comfort_state.shape[2]):
+        carried[_MEAN_SQUARE, n_msdv + c] = comfort_mean_square[i, c]
+
+
+@numba.njit(cache=True)
+def _store_vehicle(carried, i, msdv_state, comfort_state, comfort_mean_square):
+    """Inverse of :func:`_load_vehicle` (Σ a_w² is the caller's)."""
+    n_msdv = msdv_state.shape[2]
+    for s in range(msdv_state.shape[0]):
+        for c in range(n_msdv):
+            msdv_state[s, i, c, 0] = carried[2 * s, c]
+            msdv_state[s, i, c, 1] = carried[2 * s + 1, c]
+    for s in range(comfort_state.shape[0]):
+        for c in range(comfort_state.shape[2]):
+            comfort_state[s, i, c, 0] = carried[2 * s, n_msdv + c]
+            comfort_state[s, i, c, 1] = carried[2 * s + 1, n_msdv + c]
+    for c in range(comfort_state.shape[2]):
+        comfort_mean_square[i, c] = carried[_MEAN_SQUARE, n_msdv + c]
+
+
+@numba.njit(cache=True)
+def _filter_channels(signals, signal_of_channel, sections, carried, x, lane, n_samples, width, decay):
+    """Every channel of one vehicle (column ``lane`` of a block ``width`` wide) through its weighting's sections
+    (``sections`` (S, 5, C): b0, b1, b2, a1, a2), then Σ a_w² and y, into ``carried`` (rows of :func:`_load_vehicle`),
+    the channel axis innermost: for blocks too narrow to fill a vector across vehicles (:func:`_chain_kernel` does
+    the same operations in the same order with the vehicle axis innermost)."""
+    n_channels = signal_of_channel.shape[0]
+    for j in range(n_samples):
+        for c in range(n_channels):
+            x[c] = signals[signal_of_channel[c], j * width + lane]
+        for s in range(_SECTIONS):  # transposed direct form II, as scipy.signal.sosfilt
+            g0, g1, g2, f1, f2 = sections[s, 0], sections[s, 1], sections[s, 2], sections[s, 3], sections[s, 4]
+            state0, state1 = carried[2 * s], carried[2 * s + 1]
+            for c in range(n_channels):
+                y = g0[c] * x[c] + state0[c]
+                state0[c] = g1[c] * x[c] - f1[c] * y + state1[c]
+                state1[c] = g2[c] * x[c] - f2[c] * y
+                x[c] = y
+        total, mean_square = carried[_TOTAL], carried[_MEAN_SQUARE]
+        for c in range(n_channels):
+            squared = x[c] * x[c]
+            total[c] += squared
+            # ISO 2631-1 eq. 4, discrete: y[n] = (1 − α) a_w² + α y[n−1]
+            mean_square[c] = (1.0 - decay) * squared + decay * mean_square[c]
 
 
 @numba.njit(cache=True)
 def _chain_kernel(accel_cog, omega, alpha, roll, pitch, seat_accel, gravity, fs,
-                  coefficients, seat_channels, seat_columns, sections,
+                  coefficients, n_translational, seat_row, signal_of_channel, sections,
                   msdv_state, msdv_squared, msdv_increment,
                   comfort_state, comfort_mean_square, comfort_k_squared, comfort_occupant, decay, comfort_dose):
-    """Every channel (MSDV ones first, then comfort ones) in structure-of-arrays form, so the loops over channels
-    vectorise; each channel's own operations run in a fixed order, so a vehicle's bits do not depend on N."""
+    """Every channel (MSDV ones first, then comfort ones) over blocks of up to :data:`_BLOCK` vehicles, the innermost
+    loops over the block's vehicles (and samples) so that they vectorise. Each vehicle's own operations run in a fixed
+    order, whatever its place in its block, so its bits do not depend on N."""
     n_vehicles, n_samples = accel_cog.shape[0], accel_cog.shape[1]
-    n_channels, n_sections = coefficients.shape[1], sections.shape[0]
-    n_msdv = msdv_state.shape[2]
-    z0, z1 = np.empty((n_sections, n_channels)), np.empty((n_sections, n_channels))
-    x = np.empty(n_channels)
-    total = np.empty(n_channels)
-    mean_square = np.empty(n_channels - n_msdv)
-    a0, a1, a2, b0, b1, b2 = coefficients[0], coefficients[1], coefficients[2], coefficients[3], coefficients[4], \
-        coefficients[5]
-    spin0, spin1, spin2, r0, r1, r2 = coefficients[6], coefficients[7], coefficients[8], coefficients[9], \
-        coefficients[10], coefficients[11]
-    centripetal, static = coefficients[12], coefficients[13]
-    for i in range(n_vehicles):
-        z0[:] = 0.0  # rows past a meter's own sections are pass-through ones, whose state stays zero
-        z1[:] = 0.0
-        _load_state(msdv_state, i, z0, z1, 0)
-        _load_state(comfort_state, i, z0, z1, n_msdv)
-        mean_square[:] = comfort_mean_square[i]
-        total[:] = 0.0
-        for j in range(n_samples):
-            # a_cog + |g| u with u = (−sin θ, sin φ cos θ, cos φ cos θ) (points.gravity_up_in_body)
-            cos_pitch = np.cos(pitch[i, j])
-            t0 = accel_cog[i, j, 0] + gravity * -np.sin(pitch[i, j])
-            t1 = accel_cog[i, j, 1] + gravity * (np.sin(roll[i, j]) * cos_pitch)
-            t2 = accel_cog[i, j, 2] + gravity * (np.cos(roll[i, j]) * cos_pitch)
-            alpha0, alpha1, alpha2 = alpha[i, j, 0], alpha[i, j, 1], alpha[i, j, 2]
-            omega0, omega1, omega2 = omega[i, j, 0], omega[i, j, 1], omega[i, j, 2]
-            omega_squared = omega0 * omega0 + omega1 * omega1 + omega2 * omega2
-            for c in range(n_channels):  # occupant-point signal, module docstring step 1
-                value = (a0[c] * t0 + a1[c] * t1 + a2[c] * t2 + b0[c] * alpha0 + b1[c] * alpha1 + b2[c] * alpha2)
-                spin = spin0[c] * omega0 + spin1[c] * omega1 + spin2[c] * omega2
-                reach = r0[c] * omega0 + r1[c] * omega1 + r2[c] * omega2
-                x[c] = value + (spin * reach - centripetal[c] * omega_squared)  # ω × (ω × r) = ω (ω·r) − r |ω|²
-            for q in range(seat_channels.shape[0]):
-                x[seat_channels[q]] += seat_accel[i, j, seat_columns[q]]
-            for c in range(n_channels):
-                x[c] = x[c] - static[c]
-            for s in range(n_sections):  # transposed direct form II, as scipy.signal.sosfilt
-                g0, g1, g2, f1, f2 = sections[s, 0], sections[s, 1], sections[s, 2], sections[s, 3], sections[s, 4]
-                state0, state1 = z0[s], z1[s]
-                for c in range(n_channels):
-                    y = g0[c] * x[c] + state0[c]
-                    state0[c] = g1[c] * x[c] - f1[c] * y + state1[c]
-                    state1[c] = g2[c] * x[c] - f2[c] * y
-                    x[c] = y
-            for c in range(n_channels):
-                total[c] += x[c] * x[c]
-            for c in range(n_channels - n_msdv):
-                squared = x[n_msdv + c] * x[n_msdv + c]
-                # ISO 2631-1 eq. 4, discrete: y[n] = (1 − α) a_w² + α y[n−1]
-                mean_square[c] = (1.0 - decay) * squared + decay * mean_square[c]
-        _store_state(msdv_state, i, z0, z1, 0)
-        _store_state(comfort_state, i, z0, z1, n_msdv)
-        comfort_mean_square[i] = mean_square
-        for c in range(n_msdv):
-            msdv_increment[i, c] = total[c] / fs  # ISO 2631-1 eq. D.1, rectangle sum
-            msdv_squared[i, c] += msdv_increment[i, c]
-        comfort_dose[i, :] = 0.0
-        for c in range(n_channels - n_msdv):  # ISO 2631-1 eq. 9: Σ_i k_i² a_w,i²
-            comfort_dose[i, comfort_occupant[c]] += comfort_k_squared[c] * total[n_msdv + c]
-        comfort_dose[i, :] /= fs
+    n_signals, n_channels = coefficients.shape[1], signal_of_channel.shape[0]
+    n_msdv, n_seats = msdv_state.shape[2], seat_accel.shape[2]
+    inputs = np.zeros((_SEAT + n_seats, n_samples * _BLOCK))
+    signals = np.empty((n_signals, n_samples * _BLOCK))
+    carried = np.empty((_MEAN_SQUARE + 1, n_channels))  # one vehicle's carried values (_load_vehicle)
+    lanes = np.empty((_MEAN_SQUARE + 1, _BLOCK))  # one channel's carried values over the block's vehicles
+    squared_sums = np.empty((n_channels, _BLOCK))  # Σ a_w² of the step, per channel and vehicle
+    channel_signals = np.empty(n_channels)  # one vehicle's channel signals at one sample (_filter_channels)
+    t0, t1, t2 = inputs[_T], inputs[_T + 1], inputs[_T + 2]
+    alpha0, alpha1, alpha2 = inputs[_ALPHA], inputs[_ALPHA + 1], inputs[_ALPHA + 2]
+    omega0, omega1, omega2 = inputs[_OMEGA], inputs[_OMEGA + 1], inputs[_OMEGA + 2]
+    omega_squared, roll_block, pitch_block = inputs[_OMEGA_SQUARED], inputs[_ROLL], inputs[_PITCH]
+    for first in range(0, n_vehicles, _BLOCK):
+        width = min(_BLOCK, n_vehicles - first)
+        n_columns = n_samples * width
+        for j in range(n_samples):  # the block's inputs, vehicle axis innermost
+            for lane in range(width):
+                i, m = first + lane, j * width + lane
+                for k in range(3):
+                    inputs[_T + k, m] = accel_cog[i, j, k]
+                    inputs[_ALPHA + k, m] = alpha[i, j, k]
+                    inputs[_OMEGA + k, m] = omega[i, j, k]
+                roll_block[m], pitch_block[m] = roll[i, j], pitch[i, j]
+                for k in range(n_seats):
+                    inputs[_SEAT + k, m] = seat_accel[i, j, k]
+        for m in range(n_columns):
+            sin_roll, cos_roll = _sin_cos(roll_block[m])
+            sin_pitch, cos_pitch = _sin_cos(pitch_block[m])
+            _gravity_terms(inputs, m, gravity, sin_roll, cos_roll, sin_pitch, cos_pitch)
+            omega_squared[m] = omega0[m] * omega0[m] + omega1[m] * omega1[m] + omega2[m] * omega2[m]
+        for m in range(n_columns):  # large or non-finite angles: libm's sin and cos instead
+            if not (abs(roll_block[m]) <= _SMALL_ANGLE and abs(pitch_block[m]) <= _SMALL_ANGLE):
+                i, j = first + m % width, m // width
+                for k in range(3):
+                    inputs[_T + k, m] = accel_cog[i, j, k]
+                _gravity_terms(inputs, m, gravity, np.sin(roll[i, j]), np.cos(roll[i, j]), np.sin(pitch[i, j]),
+                               np.cos(pitch[i, j]))
+        for u in range(n_signals):  # occupant-point signals, module docstring step 1
+            a0, a1, a2 = coefficients[0, u], coefficients[1, u], coefficients[2, u]
+            b0, b1, b2 = coefficients[3, u], coefficients[4, u], coefficients[5, u]
+            signal = signals[u]
+            if u >= n_translational:  # angular acceleration: the α row alone
+                for m in range(n_columns):
+                    signal[m] = b0 * alpha0[m] + b1 * alpha1[m] + b2 * alpha2[m]
+                continue
+            spin0, spin1, spin2 = coefficients[6, u], coefficients[7, u], coefficients[8, u]
+            r0, r1, r2 = coefficients[9, u], coefficients[10, u], coefficients[11, u]
+            centripetal, static = coefficients[12, u], coefficients[13, u]
+            heave = inputs[seat_row[u]]
+            for m in range(n_columns):
+                value = (a0 * t0[m] + a1 * t1[m] + a2 * t2[m] + b0 * alpha0[m] + b1 * alpha1[m] + b2 * alpha2[m])
+                spin = spin0 * omega0[m] + spin1 * omega1[m] + spin2 * omega2[m]
+                reach = r0 * omega0[m] + r1 * omega1[m] + r2 * omega2[m]
+                # ω × (ω × r) = ω (ω·r) − r |ω|²
+                signal[m] = (value + (spin * reach - centripetal * omega_squared[m]) + heave[m]) - static
+        if width < _NARROW:
+            for lane in range(width):
+                _load_vehicle(carried, first + lane, msdv_state, comfort_state, comfort_mean_square)
+                _filter_channels(signals, signal_of_channel, sections, carried, channel_signals, lane, n_samples,
+                                 width, decay)
+                _store_vehicle(carried, first + lane, msdv_state, comfort_state, comfort_mean_square)
+                squared_sums[:, lane] = carried[_TOTAL]
+        for c in range(n_channels if width >= _NARROW else 0):  # one channel over the block's vehicles
+            metered = c >= n_msdv
+            # sections past a meter's own are pass-through ones, whose state stays zero
+            lanes[:_TOTAL, :width] = 0.0
+            for lane in range(width):
+                if metered:
+                    for s in range(comfort_state.shape[0]):
+                        lanes[2 * s, lane] = comfort_state[s, first + lane, c - n_msdv, 0]
+                        lanes[2 * s + 1, lane] = comfort_state[s, first + lane, c - n_msdv, 1]
+                else:
+                    for s in range(msdv_state.shape[0]):
+                        lanes[2 * s, lane] = msdv_state[s, first + lane, c, 0]
+                        lanes[2 * s + 1, lane] = msdv_state[s, first + lane, c, 1]
+                lanes[_TOTAL, lane] = 0.0
+                lanes[_MEAN_SQUARE, lane] = comfort_mean_square[first + lane, c - n_msdv] if metered else 0.0
+            signal = signals[signal_of_channel[c]]
+            g00, g01, g02, f01, f02 = sections[0, 0, c], sections[0, 1, c], sections[0, 2, c], sections[0, 3, c], \
+                sections[0, 4, c]
+            g10, g11, g12, f11, f12 = sections[1, 0, c], sections[1, 1, c], sections[1, 2, c], sections[1, 3, c], \
+                sections[1, 4, c]
+            g20, g21, g22, f21, f22 = sections[2, 0, c], sections[2, 1, c], sections[2, 2, c], sections[2, 3, c], \
+                sections[2, 4, c]
+            g30, g31, g32, f31, f32 = sections[3, 0, c], sections[3, 1, c], sections[3, 2, c], sections[3, 3, c], \
+                sections[3, 4, c]
+            for j in range(n_samples):  # the operations of _filter_channels, in its order, the vehicle axis innermost
+                for lane in range(width):
+                    x = signal[j * width + lane]
+                    # transposed direct form II, as scipy.signal.sosfilt, section by section
+                    y = g00 * x + lanes[0, lane]
+                    lanes[0, lane] = g01 * x - f01 * y + lanes[1, lane]
+                    lanes[1, lane] = g02 * x - f02 * y
+                    x = g10 * y + lanes[2, lane]
+                    lanes[2, lane] = g11 * y - f11 * x + lanes[3, lane]
+                    lanes[3, lane] = g12 * y - f12 * x
+                    y = g20 * x + lanes[4, lane]
+                    lanes[4, lane] = g21 * x - f21 * y + lanes[5, lane]
+                    lanes[5, lane] = g22 * x - f22 * y
+                    x = g30 * y + lanes[6, lane]
+                    lanes[6, lane] = g31 * y - f31 * x + lanes[7, lane]
+                    lanes[7, lane] = g32 * y - f32 * x
+                    squared = x * x
+                    lanes[_TOTAL, lane] += squared
+                    # ISO 2631-1 eq. 4, discrete: y[n] = (1 − α) a_w² + α y[n−1]
+                    lanes[_MEAN_SQUARE, lane] = (1.0 - decay) * squared + decay * lanes[_MEAN_SQUARE, lane]
+            for lane in range(width):
+                if metered:
+                    for s in range(comfort_state.shape[0]):
+                        comfort_state[s, first + lane, c - n_msdv, 0] = lanes[2 * s, lane]
+                        comfort_state[s, first + lane, c - n_msdv, 1] = lanes[2 * s + 1, lane]
+                    comfort_mean_square[first + lane, c - n_msdv] = lanes[_MEAN_SQUARE, lane]
+                else:
+                    for s in range(msdv_state.shape[0]):
+                        msdv_state[s, first + lane, c, 0] = lanes[2 * s, lane]
+                        msdv_state[s, first + lane, c, 1] = lanes[2 * s + 1, lane]
+                squared_sums[c, lane] = lanes[_TOTAL, lane]
+        for lane in range(width):
+            i = first + lane
+            totals = squared_sums[:, lane]
+            for c in range(n_msdv):
+                msdv_increment[i, c] = totals[c] / fs  # ISO 2631-1 eq. D.1, rectangle sum
+                msdv_squared[i, c] += msdv_increment[i, c]
+            comfort_dose[i, :] = 0.0
+            for c in range(n_channels - n_msdv):  # ISO 2631-1 eq. 9: Σ_i k_i² a_w,i²
+                comfort_dose[i, comfort_occupant[c]] += comfort_k_squared[c] * totals[n_msdv + c]
+            comfort_dose[i, :] /= fs
 
 
 def _per_vehicle(buffers: StreamingBuffers, n_vehicles: int) -> tuple[np.ndarray, np.ndarray]:
@@ -225,25 +387,33 @@ class OccupantMeterChain:
         if comfort_channels.shape != (n_occupants * n_axes, 2):
             raise ValueError(f"comfort_channels must have shape ({n_occupants * n_axes}, 2) for comfort_meter "
                              f"{comfort_meter.shape} x {n_axes} axes, got {comfort_channels.shape}")
-        msdv_coefficients, msdv_seat = channel_coefficients(points, msdv_channels, gravity)
-        comfort_coefficients, comfort_seat = channel_coefficients(points, comfort_channels, gravity)
-        seat_column = np.concatenate([msdv_seat, comfort_seat])
+        # one signal per distinct (point, component), specific forces first, then angular accelerations; every
+        # channel (MSDV ones first, then comfort ones) filters one of them
+        signals, signal_of_channel = np.unique(np.concatenate([msdv_channels, comfort_channels]), axis=0,
+                                               return_inverse=True)
+        order = np.argsort(signals[:, 1] >= 3, kind="stable")
+        self._signal_of_channel = np.argsort(order)[signal_of_channel.reshape(-1)]
+        coefficients, seat_column = channel_coefficients(points, signals[order], gravity)
+        self._n_translational = int(np.count_nonzero(signals[:, 1] < 3))
         self._seat_columns = int(seat_column.max(initial=-1)) + 1
-        # structure of arrays over every channel, MSDV channels first: (14, C) coefficients, seat-heave pairs
-        self._coefficients = np.ascontiguousarray(np.concatenate([msdv_coefficients, comfort_coefficients]).T)
-        self._seat_channels = np.flatnonzero(seat_column >= 0)
-        self._seat_column = seat_column[self._seat_channels]
+        # structure of arrays over the signals: (14, U) coefficients; the row of the kernel's block inputs added to
+        # each, its seat's heave acceleration or zeros
+        self._coefficients = np.ascontiguousarray(coefficients.T)
+        self._seat_row = np.where(seat_column >= 0, _SEAT + seat_column, _ZERO)
         msdv_buffers, comfort_buffers = msdv_meter.buffers(), comfort_meter.buffers()
         # sections per channel (the MSDV meter's one weighting for all; comfort: its axis's, repeated per occupant),
         # padded with pass-through sections [1, 0, 0, 1, 0, 0] (exact: their state stays zero) to one count
         n_sections_max = max(msdv_buffers.sections.shape[1], comfort_buffers.sections.shape[1])
-        per_channel = np.zeros((n_msdv + n_occupants * n_axes, n_sections_max, 6))
+        if n_sections_max > _SECTIONS:
+            raise ValueError(f"the meters' weightings must have at most {_SECTIONS} second-order sections "
+                             f"(ISO 2631-1's have 3 or 4), got {n_sections_max}")
+        per_channel = np.zeros((n_msdv + n_occupants * n_axes, _SECTIONS, 6))
         per_channel[:n_msdv, : msdv_buffers.sections.shape[1]] = msdv_buffers.sections
         per_channel[n_msdv:, : comfort_buffers.sections.shape[1]] = np.tile(comfort_buffers.sections,
                                                                             (n_occupants, 1, 1))
         n_sections = np.concatenate([np.full(n_msdv, msdv_buffers.n_sections[0]),
                                      np.tile(comfort_buffers.n_sections, n_occupants)])
-        unused = np.arange(n_sections_max)[None, :] >= n_sections[:, None]
+        unused = np.arange(_SECTIONS)[None, :] >= n_sections[:, None]
         per_channel[unused] = [1.0, 0.0, 0.0, 1.0, 0.0, 0.0]
         self._sections = np.ascontiguousarray(per_channel[:, :, [0, 1, 2, 4, 5]].transpose(1, 2, 0))  # (S, 5, C)
         self._comfort_k_squared = np.tile(comfort_meter.k_squared, n_occupants)
@@ -291,8 +461,8 @@ class OccupantMeterChain:
         msdv_increment = np.empty((self.n, self._n_msdv))
         comfort_dose = np.empty(self.comfort_meter.shape)
         _chain_kernel(accel_cog, outputs.angular_velocity, outputs.angular_acceleration, outputs.roll, outputs.pitch,
-                      seat_accel, self.gravity, self.msdv_meter.fs, self._coefficients, self._seat_channels,
-                      self._seat_column, self._sections, self._msdv_state, self._msdv_squared, msdv_increment,
-                      self._comfort_state, self._comfort_mean_square, self._comfort_k_squared,
+                      seat_accel, self.gravity, self.msdv_meter.fs, self._coefficients, self._n_translational,
+                      self._seat_row, self._signal_of_channel, self._sections, self._msdv_state, self._msdv_squared,
+                      msdv_increment, self._comfort_state, self._comfort_mean_square, self._comfort_k_squared,
                       self._comfort_occupant, self.comfort_meter.alpha, comfort_dose)
         return msdv_increment.reshape(self.msdv_meter.shape), comfort_dose

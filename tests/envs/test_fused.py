@@ -210,3 +210,71 @@ def test_a_pickled_chain_still_drives_its_meters():
     assert not copy.msdv_meter.msdv_squared.any()
     copy.step(np.full((1, 1), 0.2))
     assert copy.msdv_meter.msdv_squared.any(), "after unpickling, the chain must still feed the meters it reports"
+
+
+def _rows(outputs: ChassisOutputs, rows) -> ChassisOutputs:
+    return ChassisOutputs(**{name: getattr(outputs, name)[rows] for name in ChassisOutputs.field_names()})
+
+
+@pytest.mark.parametrize("msdv_axes", [("z",), ("x", "y", "z")])
+def test_a_vehicle_gives_the_same_bits_at_n_1_7_and_37_wherever_it_sits(msdv_axes):
+    # N = 37 runs two 16-vehicle blocks (vehicle axis innermost) and a 5-vehicle tail (channel axis innermost), N = 7
+    # the narrow path only, N = 1 it alone: vehicles 3 and 20 (lanes 3 and 4 of a block), 35 (the tail) and the
+    # window 30..36 (across a block and the tail) must give the same bits whichever path and place they get
+    rng = np.random.default_rng(11)
+    points = _points()
+    batch, batch_msdv, batch_comfort = _chain(points, 37, msdv_axes)
+    window, window_msdv, window_comfort = _chain(points, 7, msdv_axes)
+    first_of_window = 30
+    alone = {vehicle: _chain(points, 1, msdv_axes) for vehicle in (3, 20, 35)}
+    for step in range(4):
+        outputs = _outputs(rng, 37)
+        if step == 2:  # large angles on two vehicles: the libm branch of the gravity terms
+            outputs.roll[35, 5:9] = 1.3
+            outputs.pitch[3, 0] = -2.0
+        together = batch.update(outputs)
+        window_rows = window.update(_rows(outputs, slice(first_of_window, first_of_window + 7)))
+        for vehicle, (chain, _, _) in alone.items():
+            single = chain.update(_rows(outputs, slice(vehicle, vehicle + 1)))
+            for result, one in zip(together, single, strict=True):
+                np.testing.assert_array_equal(result[vehicle], one[0])
+        for result, part in zip(together, window_rows, strict=True):
+            np.testing.assert_array_equal(result[first_of_window:], part)
+    for vehicle, (_, msdv, comfort) in alone.items():
+        np.testing.assert_array_equal(batch_msdv.msdv_squared[vehicle], msdv.msdv_squared[0])
+        np.testing.assert_array_equal(batch_comfort.axis_mean_square[vehicle], comfort.axis_mean_square[0])
+    np.testing.assert_array_equal(batch_msdv.msdv_squared[first_of_window:], window_msdv.msdv_squared)
+    np.testing.assert_array_equal(batch_comfort.axis_mean_square[first_of_window:], window_comfort.axis_mean_square)
+
+
+@settings(max_examples=5, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.sampled_from([5, 16, 21]))
+def test_large_angles_and_full_blocks_agree_with_the_reference(seed, n):
+    # roll and pitch beyond π/4 take libm's sin and cos, smaller ones the kernel's series: both against numpy
+    rng = np.random.default_rng(seed)
+    points = _points()
+    chain, fused_msdv, fused_comfort = _chain(points, n, ("x", "y", "z"))
+    reference_msdv, reference_comfort = _meters(n, ("x", "y", "z"))
+    msdv_channels, comfort_channels = _channels(f"seat_{a}" for a in ("x", "y", "z")), _channels(AXES)
+    for _ in range(3):
+        outputs = _outputs(rng, n)
+        outputs = replace(outputs, roll=rng.uniform(-3.0, 3.0, outputs.roll.shape),
+                          pitch=rng.uniform(-1.2, 1.2, outputs.pitch.shape))
+        msdv_increment, comfort_increment = chain.update(outputs)
+        expected_msdv = reference_msdv.update(_reference_chunk(outputs, points, msdv_channels).reshape(n, 2, 3, -1))
+        expected_comfort = reference_comfort.update(_reference_chunk(outputs, points, comfort_channels).reshape(
+            n, 2, len(AXES), -1))
+        np.testing.assert_allclose(msdv_increment, expected_msdv, rtol=1e-11, atol=0)
+        np.testing.assert_allclose(comfort_increment, expected_comfort.dose_increment, rtol=1e-11, atol=0)
+    np.testing.assert_allclose(fused_comfort.axis_mean_square, reference_comfort.axis_mean_square, rtol=1e-11,
+                               atol=1e-300)
+    np.testing.assert_allclose(fused_msdv.msdv_squared, reference_msdv.msdv_squared, rtol=1e-11, atol=0)
+
+
+def test_the_series_sine_and_cosine_are_within_an_ulp_of_numpy_up_to_a_quarter_turn():
+    from kinetosis.envs.fused import _SMALL_ANGLE, _sin_cos
+
+    angles = np.concatenate([np.linspace(-_SMALL_ANGLE, _SMALL_ANGLE, 2001), [0.0, 1e-300, -1e-8, 5e-324]])
+    sine, cosine = np.array([_sin_cos(angle) for angle in angles]).T
+    np.testing.assert_array_max_ulp(sine, np.sin(angles), maxulp=2)
+    np.testing.assert_array_max_ulp(cosine, np.cos(angles), maxulp=2)
