@@ -42,8 +42,8 @@ def vehicle_generators(
     n_vehicles : int
         N, ≥ 1.
     bit_generator : BitGenerator class
-        What Generators built from ints/SeedSequences run on (PCG64, numpy's default; SFC64 draws normals about
-        twice as fast). Given Generators keep their own, and so do their spawned children.
+        What Generators built from ints/SeedSequences run on (PCG64, numpy's default; SFC64 draws normals ~1.2×
+        as fast). Given Generators keep their own, and so do their spawned children.
 
     Raises
     ------

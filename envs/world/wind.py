@@ -94,7 +94,8 @@ At Δt = 5 ms, 48 vehicles × 60 s, U_eff = 30-120 m/s, the largest Welch PSD er
 and R = 1 4-6 dB, at the held terms' update rates."""
 
 TURBULENCE_BIT_GENERATOR = np.random.SFC64
-"""Bit generator of the per-vehicle streams built from int/SeedSequence seeds (its normals cost half PCG64's)."""
+"""Bit generator of the per-vehicle streams built from int/SeedSequence seeds: its normals cost ~0.83 of PCG64's
+(9.6 against 11.7 ns, numpy's ziggurat, medians interleaved on the shared 2-core machine)."""
 
 
 def _wind(wind: WindConditions | Storm) -> WindConditions:
