@@ -171,7 +171,8 @@ class RoadProfile:
     grid_spacing
         Spacing of the cached grid [m] (<= 1 / (4 · band_high)).
     chunk_length
-        Length of one cached chunk [m]; positions asked for one vehicle in one call span at most this.
+        Length of one cached chunk [m], rounded to a whole number of the coarsest grid's cells (16 grid spacings,
+        >= 1); positions asked for one vehicle in one call span at most this.
     transition_length
         Length of the linear roughness ramp at a surface change [m] (>= 0).
     surfaces
@@ -427,8 +428,9 @@ class RoadProfile:
         _require(s.ndim >= 1 and s.shape[0] == self.n_vehicles, "s", f"shape {s.shape}", leading)
         _require(bool(np.isfinite(s).all()), "s", "non-finite values", "finite arc lengths [m]")
         flat = s.reshape(self.n_vehicles, -1)
-        lowest = np.floor(flat.min(axis=1) / self.chunk_length).astype(np.int64)
-        highest = np.floor(flat.max(axis=1) / self.chunk_length).astype(np.int64)
+        inverse_length = 1.0 / self.chunk_length
+        lowest = np.floor(flat.min(axis=1) * inverse_length).astype(np.int64)
+        highest = np.floor(flat.max(axis=1) * inverse_length).astype(np.int64)
         spread = flat.max(axis=1) - flat.min(axis=1)
         _require(bool((highest - lowest <= 1).all()), "s", f"a vehicle's positions spanning {spread.max():.1f} m",
                  f"positions of one vehicle within chunk_length = {self.chunk_length} m")
@@ -440,8 +442,8 @@ class RoadProfile:
             self._fill_chunks_numpy(vehicles[absent], chunks[absent])
 
         K = self.points_per_chunk
-        chunk = np.floor(flat / self.chunk_length).astype(np.int64)
-        offset = (flat - chunk * self.chunk_length) / self.grid_spacing  # grid position within its chunk
+        chunk = np.floor(flat * inverse_length).astype(np.int64)
+        offset = (flat - chunk * self.chunk_length) * (1.0 / self.grid_spacing)  # grid position within its chunk
         cell = np.clip(np.floor(offset).astype(np.int64), 0, K - 1)
         t = (offset - cell)[:, None, :]
         row = (chunk & 1) * (K + 1) + cell
@@ -461,7 +463,7 @@ class RoadProfile:
         """
         s = np.asarray(s, dtype=float)
         _require(s.ndim == 1 and bool(np.all(np.diff(s) >= 0)), "s", f"shape {s.shape}", "ascending 1-D positions")
-        chunk = np.floor(s / self.chunk_length).astype(np.int64)
+        chunk = np.floor(s * (1.0 / self.chunk_length)).astype(np.int64)
         parts = []
         for index in np.unique(chunk):
             piece = np.broadcast_to(s[chunk == index], (self.n_vehicles, int((chunk == index).sum())))
@@ -509,11 +511,12 @@ def _hermite_slope(w, z_lower, z_upper, dz_lower, dz_upper, inverse_h):
 def _chunk_window(flat, chunk_length, slot_chunk, missing_vehicle, missing_chunk):
     """Check each vehicle's positions ``flat`` (N, P) and list the chunks its slots lack.
 
-    A vehicle needs chunks floor(min / chunk_length) and floor(max / chunk_length) (as in
+    A vehicle needs chunks floor(min (1 / chunk_length)) and floor(max (1 / chunk_length)) (as in
     :meth:`RoadProfile.elevation_numpy`); those not held by their slot (``slot_chunk`` (N, 2), chunk c in slot
     c mod 2) go to ``missing_vehicle`` and ``missing_chunk``. Returns whether every position is finite, the
     largest number of chunks a vehicle's positions span beyond its first, and the number of missing chunks.
     """
+    inverse_length = 1.0 / chunk_length  # the chunk of x is floor(x (1 / chunk_length)) in every path
     finite = True
     widest = 0
     missing = 0
@@ -526,8 +529,8 @@ def _chunk_window(flat, chunk_length, slot_chunk, missing_vehicle, missing_chunk
             largest = max(largest, value)
         if not finite:
             return False, 0, 0
-        lowest = np.int64(np.floor(smallest / chunk_length))
-        highest = np.int64(np.floor(largest / chunk_length))
+        lowest = np.int64(np.floor(smallest * inverse_length))
+        highest = np.int64(np.floor(largest * inverse_length))
         widest = max(widest, highest - lowest)
         if slot_chunk[i, lowest & 1] != lowest:
             missing_vehicle[missing], missing_chunk[missing] = i, lowest
@@ -671,19 +674,24 @@ def _hermite_kernel(flat, buffer, chunk_length, grid_spacing, points_per_chunk, 
     """
     h = grid_spacing
     inverse_h = 1.0 / h
+    inverse_length = 1.0 / chunk_length
     for i in range(flat.shape[0]):
         for j in range(flat.shape[1]):
-            chunk = np.int64(np.floor(flat[i, j] / chunk_length))
-            offset = (flat[i, j] - chunk * chunk_length) / grid_spacing
+            chunk = np.int64(np.floor(flat[i, j] * inverse_length))
+            offset = (flat[i, j] - chunk * chunk_length) * inverse_h
             cell = min(max(np.int64(np.floor(offset)), 0), points_per_chunk - 1)
             t = offset - cell
             lower = (chunk & 1) * (points_per_chunk + 1) + cell
             w = _hermite_weights(t)
-            for side in range(2):
-                z_lower, z_upper = buffer[i, lower, side], buffer[i, lower + 1, side]
-                dz_lower, dz_upper = buffer[i, lower, side + 2], buffer[i, lower + 1, side + 2]
-                out[side, i, j] = _hermite_value(w, z_lower, z_upper, dz_lower, dz_upper, h)
-                out[side + 2, i, j] = _hermite_slope(w, z_lower, z_upper, dz_lower, dz_upper, inverse_h)
+            # both tracks written out (no loop over sides), so that the loop over positions vectorises
+            z_lower, z_upper = buffer[i, lower, 0], buffer[i, lower + 1, 0]
+            dz_lower, dz_upper = buffer[i, lower, 2], buffer[i, lower + 1, 2]
+            out[0, i, j] = _hermite_value(w, z_lower, z_upper, dz_lower, dz_upper, h)
+            out[2, i, j] = _hermite_slope(w, z_lower, z_upper, dz_lower, dz_upper, inverse_h)
+            z_lower, z_upper = buffer[i, lower, 1], buffer[i, lower + 1, 1]
+            dz_lower, dz_upper = buffer[i, lower, 3], buffer[i, lower + 1, 3]
+            out[1, i, j] = _hermite_value(w, z_lower, z_upper, dz_lower, dz_upper, h)
+            out[3, i, j] = _hermite_slope(w, z_lower, z_upper, dz_lower, dz_upper, inverse_h)
 
 
 def _require(condition: bool, name: str, got: object, accepted: str) -> None:
