@@ -801,9 +801,9 @@ def _bus_block(state, first, lanes, dt, steer, axle_force_x, road_z, road_zdot, 
 def _bus_kernel(state, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade, matrices, s, out):
     """``n`` substeps of every bus: inputs (N, n, ...), packed outputs (N, n, 28); ``state`` advanced in place.
 
-    Fewer than _MIN_LANES buses run one by one (:func:`_bus_step`); more run in lane blocks of _LANES and one
-    block of the rest (:func:`_bus_block`). Both paths do the same operations in the same order, so a bus gets the same
-    bits whatever N is and wherever it sits in the batch.
+    Fewer than _MIN_LANES buses run one by one (:func:`_bus_step`); more run in lane blocks of _LANES, the last
+    one narrower where N is not a multiple of _LANES (:func:`_bus_block`). Both paths do the same operations in the
+    same order, so a bus gets the same bits whatever N is and wherever it sits in the batch.
     """
     n_vehicles, n_steps = steer.shape
     if n_vehicles < _MIN_LANES:
@@ -819,15 +819,11 @@ def _bus_kernel(state, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, ae
     motion, steering, wind = np.empty((3, _LANES)), np.empty((_N_STEERING_ROWS, _LANES)), np.empty((6, _LANES))
     loads, slips, tangents = np.empty((4, _LANES)), np.empty((2, _LANES)), np.empty((2, _LANES))
     accelerations, seat_sums = np.empty((3, _LANES)), np.empty((2 * _N_SEATS, _LANES))
-    n_full = n_vehicles - n_vehicles % _LANES
-    for first in range(0, n_full, _LANES):
-        _bus_block(state, first, _LANES, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade,
-                   matrices, s, out, u, new_x, q_accel, motion, steering, wind, loads, slips, tangents, accelerations,
-                   seat_sums)
-    if n_full < n_vehicles:
-        _bus_block(state, n_full, n_vehicles - n_full, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero,
-                   grade, matrices, s, out, u, new_x, q_accel, motion, steering, wind, loads, slips, tangents,
-                   accelerations, seat_sums)
+    for first in range(0, n_vehicles, _LANES):  # one call site, width known at run time: the block compiles once,
+        # and LLVM vectorises its short loops over the lanes (at a compile-time width it may unroll them into scalars)
+        _bus_block(state, first, min(_LANES, n_vehicles - first), dt, steer, axle_force_x, road_z, road_zdot,
+                   ground_vy, aero, grade, matrices, s, out, u, new_x, q_accel, motion, steering, wind, loads, slips,
+                   tangents, accelerations, seat_sums)
 
 
 @njit(cache=True, fastmath=False, boundscheck=False)
