@@ -418,7 +418,7 @@ class DeckMotionGenerator:
                 f"arc_position must have shape (N={self.n_vehicles}, n_samples, n_axles), got {arc_position.shape}"
             )
         n_samples = arc_position.shape[1]
-        schedule = self._schedules.get(n_samples) or self._schedule(n_samples)
+        schedule = self._schedule(n_samples)
         if along_deck_speed is None:
             speed = self._no_speed
         else:
