@@ -602,8 +602,9 @@ class DriveSimulation:
         position = axle_s - span.start
         on = (position >= 0) & (position <= span.length)
         deck = self.deck.step(np.where(on, position, -1.0), along_deck_speed=speed)
-        _add_deck_heave_and_roll(deck.displacement, deck.velocity, self._half_track, road_z, road_zdot)
-        return deck.velocity[..., 0].mean(axis=-1)
+        sway = np.empty(speed.shape + (road_z.shape[1],))
+        _add_deck_heave_and_roll(deck.displacement, deck.velocity, self._half_track, road_z, road_zdot, sway)
+        return sway
 
     def _aero_loads(self, yaw_angle, relative_speed, speed) -> np.ndarray:
         vehicle = self.vehicle
@@ -780,16 +781,20 @@ def termination_reasons(chassis_state, speed_column, finite_terms, frame, wheel_
 
 
 @numba.njit(cache=True, fastmath=False)
-def _add_deck_heave_and_roll(displacement, velocity, half_track, road_z, road_zdot):
+def _add_deck_heave_and_roll(displacement, velocity, half_track, road_z, road_zdot, sway):
     """Deck heave plus roll times ± half the track under each wheel, added to the road input in place.
 
     ``displacement`` and ``velocity`` (N, k, n_axles, 3: lateral, vertical, roll); ``road_z`` and ``road_zdot``
     (N, k, 2 n_axles) in wheel order left, right per axle. The left wheel rises with positive roll:
     z = z_road + (z_deck + θ_deck b/2 · (±1)), as the numpy form ``vertical + roll · half_track · side`` did.
+    ``sway`` (N, k) receives the deck's lateral velocity averaged over the axles (the mean of numpy's sum).
     """
+    n_axles = displacement.shape[2]
     for i in range(displacement.shape[0]):
         for j in range(displacement.shape[1]):
-            for axle in range(displacement.shape[2]):
+            total = 0.0
+            for axle in range(n_axles):
+                total = total + velocity[i, j, axle, 0]
                 lift = displacement[i, j, axle, 2] * half_track[axle]
                 lift_rate = velocity[i, j, axle, 2] * half_track[axle]
                 left, right = 2 * axle, 2 * axle + 1
@@ -797,6 +802,7 @@ def _add_deck_heave_and_roll(displacement, velocity, half_track, road_z, road_zd
                 road_z[i, j, right] = road_z[i, j, right] + (displacement[i, j, axle, 1] - lift)
                 road_zdot[i, j, left] = road_zdot[i, j, left] + (velocity[i, j, axle, 1] + lift_rate)
                 road_zdot[i, j, right] = road_zdot[i, j, right] + (velocity[i, j, axle, 1] - lift_rate)
+            sway[i, j] = total / n_axles
 
 
 @dataclass(frozen=True)
