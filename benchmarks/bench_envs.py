@@ -4,9 +4,11 @@ Cases: each registered env as a single env (``gym.make``; steps/s), as the nativ
 N = 256 (``gym.make_vec``; env-steps/s = N × batch steps/s), and highway-env's ``highway-fast-v0`` single env
 measured in the same run (its policy step is 1 s of simulated time at 5 Hz physics, so per simulated second
 it is 10× cheaper than it looks here). Actions are zeros (the speed held by the powertrain, the driver
-steering); episodes that end are reset outside the timed region. Medians over repeats. The process is pinned
-to one CPU core and BLAS to one thread, since the targets are per core; on a shared machine the figures
-scatter by ±20 % between runs, so compare ratios within one run.
+steering); episodes that end are reset outside the timed region. Each timed repeat is ``--steps`` policy steps
+(20 s of driving by default, several road chunks, so the periodic chunk refills are in every window); medians
+over repeats. The process is pinned to one CPU core and BLAS to one thread, since the targets are per core; on a
+shared machine wall-clock figures scatter by ±20 % and more between runs, and ``--clock cpu`` (the process's CPU
+time) is the steadier measure of the one core's work; compare ratios within one run.
 
 Targets (issue 5): single ≥ 2,000 steps/s; vector N = 256 ≥ 50,000 env-steps/s.
 
@@ -24,7 +26,8 @@ wind loads (``relative_wind_loads_from_table`` against ``interpolate_coefficient
 ``--reward-sums`` instead drives one episode of each env with the speed-limit driver (seed 0) and prints each
 reward term's episode sum, raw and weighted: the measurement behind the default weights.
 
-Run: ``.venv/bin/python benchmarks/bench_envs.py [--steps 200] [--repeats 5] [--sizes 64 256] [--reward-sums]``
+Run: ``.venv/bin/python benchmarks/bench_envs.py [--steps 200] [--repeats 5] [--sizes 64 256] [--clock wall|cpu]
+[--reward-sums]``
 """
 
 from __future__ import annotations
@@ -49,6 +52,8 @@ from kinetosis.envs.world.aero import aero_loads, interpolate_coefficients, rela
 ENV_IDS = ("kinetosis/BusBridge-v0", "kinetosis/CarRoute-v0")
 SINGLE_TARGET = 2_000.0  # steps/s
 VECTOR_TARGET = 50_000.0  # env-steps/s at N = 256
+CLOCKS = {"wall": time.perf_counter, "cpu": time.process_time}
+_clock = time.perf_counter  # set by --clock
 
 
 def _timed_steps_per_second(env: gym.Env, action, steps: int, repeats: int) -> float:
@@ -57,9 +62,9 @@ def _timed_steps_per_second(env: gym.Env, action, steps: int, repeats: int) -> f
     for _ in range(repeats):
         elapsed = 0.0
         for _ in range(steps):
-            start = time.perf_counter()
+            start = _clock()
             _, _, terminated, truncated, _ = env.step(action)
-            elapsed += time.perf_counter() - start
+            elapsed += _clock() - start
             if terminated or truncated:
                 env.reset()
         rates.append(steps / elapsed)
@@ -84,10 +89,10 @@ def _vector_rate(env_id: str, n_envs: int, steps: int, repeats: int) -> float:
         env.step(actions)
     rates = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = _clock()
         for _ in range(steps):
             env.step(actions)
-        rates.append(n_envs * steps / (time.perf_counter() - start))
+        rates.append(n_envs * steps / (_clock() - start))
     env.close()
     return statistics.median(rates)
 
@@ -96,10 +101,10 @@ def _median_seconds(call, repeats: int, number: int) -> float:
     """Median over ``repeats`` of the mean time of ``number`` calls [s]."""
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = _clock()
         for _ in range(number):
             call()
-        times.append((time.perf_counter() - start) / number)
+        times.append((_clock() - start) / number)
     return statistics.median(times)
 
 
@@ -194,8 +199,13 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=200, help="policy steps per timed repeat")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--sizes", type=int, nargs="+", default=[64, 256], help="vector env sizes N")
+    parser.add_argument("--clock", choices=tuple(CLOCKS), default="wall",
+                        help="wall: elapsed time (a quiet machine); cpu: this process's CPU time, which other jobs on "
+                             "a shared machine inflate far less (the process runs one thread on one core)")
     parser.add_argument("--reward-sums", action="store_true", help="print the baseline driver's reward-term sums")
     args = parser.parse_args()
+    global _clock
+    _clock = CLOCKS[args.clock]
     if args.reward_sums:
         for env_id in ENV_IDS:
             _reward_sums(env_id)
@@ -203,7 +213,7 @@ def main() -> None:
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
     print(f"load average (1, 5, 15 min): {', '.join(f'{load:.2f}' for load in os.getloadavg())} "
-          f"on {os.cpu_count()} CPUs; this process pinned to one")
+          f"on {os.cpu_count()} CPUs; this process pinned to one; {args.clock} clock")
     print(f"{'case':44s} {'steps/s':>12s} {'target':>10s} {'ratio':>7s}")
     highway = _highway_rate(args.steps, args.repeats)
     if highway is not None:
@@ -214,7 +224,7 @@ def main() -> None:
         if highway is not None:
             print(f"{'  ratio to highway-fast-v0':44s} {single / highway:12.2f}")
         for n_envs in args.sizes:
-            rate = _vector_rate(env_id, n_envs, max(args.steps // 4, 10), args.repeats)
+            rate = _vector_rate(env_id, n_envs, args.steps, args.repeats)
             target = VECTOR_TARGET if n_envs == 256 else None
             shown = f"{target:10,.0f} {rate / target:7.2f}" if target else f"{'':>10s} {'':>7s}"
             print(f"{env_id + f' vector N={n_envs}':44s} {rate:12,.0f} {shown}")
