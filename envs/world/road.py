@@ -30,10 +30,13 @@ reference is :meth:`RoadProfile._fill_chunks_numpy`, equal to the bit):
   instead of 655 k). Each level's values are carried to the next finer grid by its own cubic Hermite
   interpolant, which the finer Hermite reproduces exactly (cubics are Hermite-exact), so the fine grid holds
   the sum of all levels and a query reads one grid.
-* Block rotation: on each level, block b of B = ``_BLOCK_POINTS`` points starts from the harmonics' complex
-  amplitudes at the chunk start rotated by a precomputed e^{iω h B b}, then adds Re(c_b e^{iω h j}) harmonic
-  by harmonic against a small (H x B) cos/sin table that stays in cache, vectorised along the block's points
-  (no BLAS: a vehicle's values depend only on its phases and the chunk index, never on the batch).
+* Symmetric block rotation: each level is tiled by blocks of 2 m points (m <= ``_BLOCK_POINTS`` / 2). Block b
+  starts from the harmonics' complex amplitudes at the chunk start rotated to its centre x_b by a
+  precomputed e^{iω x_b}; its points x_b ± (k + 1/2) h then get Re(c_b e^{±iθ_k}) = Re c_b cos θ_k ∓ Im c_b
+  sin θ_k, so the two sums Σ Re c_b cos θ_k and Σ Im c_b sin θ_k serve two points each (half the products
+  of a direct sum), taken harmonic by harmonic (two a pass) against a small (H x m) cos/sin table that stays
+  in cache, vectorised along k. The chunk's end point comes from e^{iω chunk_length}. No BLAS: a vehicle's
+  values depend only on its phases and the chunk index, never on the batch.
 * The surface gain sqrt(G_d(n0)) multiplies the fine grid's values (product rule for the slope).
 
 The rear axle sees the front track delayed by the wheelbase: query the same profile at s − wheelbase; all
@@ -58,7 +61,7 @@ SeedLike = int | np.random.SeedSequence | np.random.Generator | None
 _EMPTY_CHUNK = np.iinfo(np.int64).min // 4
 _LEVEL_FACTOR = 2  # each coarser grid is this many times wider than the next finer one
 _LEVELS = 5  # grids of spacing h, 2 h, 4 h, 8 h, 16 h
-_BLOCK_POINTS = 128  # grid points per rotation block: the (H, B) cos/sin tables stay in L2
+_BLOCK_POINTS = 128  # largest rotation block [grid points]: the (H, B / 2) cos/sin tables stay in L2
 
 
 class RoughSection(FrozenModel):
@@ -171,7 +174,7 @@ class RoadProfile:
     grid_spacing
         Spacing of the cached grid [m] (<= 1 / (4 · band_high)).
     chunk_length
-        Length of one cached chunk [m], rounded to a whole number of the coarsest grid's cells (16 grid spacings,
+        Length of one cached chunk [m], rounded to an even number of the coarsest grid's cells (32 grid spacings,
         >= 1); positions asked for one vehicle in one call span at most this.
     transition_length
         Length of the linear roughness ramp at a surface change [m] (>= 0).
@@ -202,17 +205,17 @@ class RoadProfile:
         _require(int(n_harmonics) >= 16, "n_harmonics", n_harmonics, ">= 16")
         finest = 0.25 / band_high
         _require(0 < grid_spacing <= finest, "grid_spacing", grid_spacing, f"in (0, {finest:.3g}] m")
-        coarsest = _LEVEL_FACTOR ** (_LEVELS - 1)
-        _require(chunk_length >= coarsest * grid_spacing, "chunk_length", chunk_length,
-                 f">= {coarsest * grid_spacing} m")
+        cells = 2 * _LEVEL_FACTOR ** (_LEVELS - 1)  # fine cells per pair of the coarsest grid's cells
+        _require(chunk_length >= cells * grid_spacing, "chunk_length", chunk_length, f">= {cells * grid_spacing} m")
         _require(transition_length >= 0, "transition_length", transition_length, ">= 0 m")
         self.route = route
         self.n_vehicles = int(n_vehicles)
         self.track_width = float(track_width)
         self.common_profile = bool(common_profile)
         self.grid_spacing = float(grid_spacing)
-        # a whole number of the coarsest grid's cells per chunk, so that the three grids share the chunk ends
-        self.points_per_chunk = coarsest * max(1, int(round(chunk_length / (coarsest * grid_spacing))))
+        # an even number of the coarsest grid's cells per chunk: every grid shares the chunk ends and is tiled by
+        # blocks of an even number of points
+        self.points_per_chunk = cells * max(1, int(round(chunk_length / (cells * grid_spacing))))
         """Fine-grid cells per chunk K (the chunk has K + 1 fine grid points)."""
         self.chunk_length = self.points_per_chunk * self.grid_spacing
 
@@ -300,13 +303,21 @@ class RoadProfile:
         """Grid spacing of each level [m]."""
         self._level_points = self.points_per_chunk // factors[levels]
         """Cells per chunk of each level."""
-        harmonic_spacing = self.grid_spacing * factors[level_of].astype(float)
+        # blocks of 2 m points tile each level's K_level cells; m = gcd(K_level / 2, _BLOCK_POINTS / 2)
+        self._level_half_block = np.gcd(self._level_points // 2, _BLOCK_POINTS // 2).astype(np.int64)
+        """Half the block length m of each level [grid points]."""
+        level_index = np.argmax(np.arange(self.frequencies.size)[:, None] >= self._level_first[None, :], axis=1)
+        harmonic_spacing = self._level_spacing[level_index]
+        half_block = self._level_half_block[level_index]
         block_step = self._wavenumber * harmonic_spacing  # ω_i h_level(i) [rad per grid point]
-        block_angle = block_step[:, None] * np.arange(_BLOCK_POINTS)[None, :]
-        self._block_cos, self._block_sin = np.cos(block_angle), np.sin(block_angle)  # (H, B)
-        n_blocks = -(-(self.points_per_chunk + 1) // _BLOCK_POINTS)
-        rotation_angle = (_BLOCK_POINTS * np.arange(n_blocks))[:, None] * block_step[None, :]
+        block_angle = block_step[:, None] * (np.arange(_BLOCK_POINTS // 2) + 0.5)[None, :]  # ω h (k + 1/2)
+        self._block_cos, self._block_sin = np.cos(block_angle), np.sin(block_angle)  # (H, m)
+        n_blocks = int((self._level_points // (2 * self._level_half_block)).max())
+        centre = (2 * np.arange(n_blocks)[:, None] * half_block[None, :] + half_block[None, :] - 0.5)
+        rotation_angle = centre * block_step[None, :]  # ω h (2 m b + m − 1/2): block b's centre
         self._rotation_cos, self._rotation_sin = np.cos(rotation_angle), np.sin(rotation_angle)  # (blocks, H)
+        end_angle = self._wavenumber * self.chunk_length  # ω K h: a chunk's end point from its start
+        self._end_cos, self._end_sin = np.cos(end_angle), np.sin(end_angle)
 
     # ----------------------------------------------------------------- surface level
     def _gain_table(self, transition_length: float) -> tuple[np.ndarray, np.ndarray]:
@@ -347,9 +358,9 @@ class RoadProfile:
         """Evaluate chunk ``chunks[p]`` of vehicle ``vehicles[p]`` into its slot, compiled (:func:`_chunk_kernel`)."""
         start, cos_start, sin_start = self._chunk_phasors(chunks)
         _chunk_kernel(vehicles, chunks, start, cos_start, sin_start, self._phasors, self._wavenumber,
-                      self._block_cos, self._block_sin, self._rotation_cos, self._rotation_sin, self._level_first,
-                      self._level_stop, self._level_spacing, self._level_points, self._gain_breaks,
-                      self._gain_values, self._gain_slopes, self._buffer)
+                      self._block_cos, self._block_sin, self._rotation_cos, self._rotation_sin, self._end_cos,
+                      self._end_sin, self._level_first, self._level_stop, self._level_spacing, self._level_points,
+                      self._level_half_block, self._gain_breaks, self._gain_values, self._gain_slopes, self._buffer)
         self._slot_chunk[vehicles, chunks & 1] = chunks
 
     def _fill_chunks_numpy(self, vehicles: np.ndarray, chunks: np.ndarray) -> None:
@@ -368,15 +379,27 @@ class RoadProfile:
         for level in range(self._level_first.size - 1, -1, -1):  # coarsest first, each added into the next finer
             harmonics = slice(self._level_first[level], self._level_stop[level])
             points = self._level_points[level] + 1
-            n_blocks = -(-points // _BLOCK_POINTS)
+            half = self._level_half_block[level]
+            n_blocks = self._level_points[level] // (2 * half)
             turn_cos, turn_sin = self._rotation_cos[:n_blocks, harmonics], self._rotation_sin[:n_blocks, harmonics]
             re, im = real[:, :, None, harmonics], imag[:, :, None, harmonics]
             block_re, block_im = re * turn_cos - im * turn_sin, re * turn_sin + im * turn_cos  # (P, 4, blocks, H_l)
-            total = np.zeros(block_re.shape[:3] + (_BLOCK_POINTS,))
-            for k, harmonic in enumerate(range(harmonics.start, harmonics.stop)):
-                cos_j, sin_j = self._block_cos[harmonic], self._block_sin[harmonic]
-                total += block_re[..., k, None] * cos_j - block_im[..., k, None] * sin_j
-            unit = total.reshape(len(vehicles), 4, -1)[:, :, :points]
+            even = np.zeros(block_re.shape[:3] + (half,))
+            odd = np.zeros(block_re.shape[:3] + (half,))
+            cos_k, sin_k = self._block_cos[harmonics, :half], self._block_sin[harmonics, :half]  # at centre ± (k + 1/2)
+            count = harmonics.stop - harmonics.start
+            for k in range(0, count - 1, 2):  # two harmonics a pass, summed first, as the kernel does
+                even += block_re[..., k, None] * cos_k[k] + block_re[..., k + 1, None] * cos_k[k + 1]
+                odd += block_im[..., k, None] * sin_k[k] + block_im[..., k + 1, None] * sin_k[k + 1]
+            if count % 2:
+                even += block_re[..., count - 1, None] * cos_k[count - 1]
+                odd += block_im[..., count - 1, None] * sin_k[count - 1]
+            # Re(c_b e^{±iθ}) = Re c_b cos θ ∓ Im c_b sin θ: the block's upper half, then its lower half reversed
+            blocks = np.concatenate([(even + odd)[..., ::-1], even - odd], axis=-1)
+            end = np.zeros((len(vehicles), 4))
+            for harmonic in range(harmonics.start, harmonics.stop):  # the chunk's end point
+                end += real[:, :, harmonic] * self._end_cos[harmonic] - imag[:, :, harmonic] * self._end_sin[harmonic]
+            unit = np.concatenate([blocks.reshape(len(vehicles), 4, -1), end[:, :, None]], axis=2)
             if coarser is not None:  # the coarser level's Hermite cubic at this level's points
                 ratio = (points - 1) // (coarser.shape[2] - 1)
                 j = np.arange(points)
@@ -543,24 +566,27 @@ def _chunk_window(flat, chunk_length, slot_chunk, missing_vehicle, missing_chunk
 
 @numba.njit(cache=True, fastmath=False)
 def _chunk_kernel(vehicles, chunks, start, cos_start, sin_start, phasors, wavenumber, block_cos, block_sin,
-                  rotation_cos, rotation_sin, level_first, level_stop, level_spacing, level_points,
-                  gain_breaks, gain_values, gain_slopes, buffer):
+                  rotation_cos, rotation_sin, end_cos, end_sin, level_first, level_stop, level_spacing, level_points,
+                  level_half_block, gain_breaks, gain_values, gain_slopes, buffer):
     """:meth:`RoadProfile._fill_chunks_numpy`'s chunk evaluation, the same operations in the same order.
 
-    For each (vehicle, chunk) pair, from the coarsest grid level to the finest: block b of B grid points starts
-    at the level's harmonics' complex rows c e^{iω h B b} (a precomputed rotation of the chunk-start amplitudes
-    c) and adds Re(c_b e^{iω h j}) = Re c_b cos(ω h j) − Im c_b sin(ω h j) harmonic by harmonic, vectorised
-    along the block's j; the coarser level's Hermite cubic is then added at the level's points. ``buffer``
-    (N, 2 (K + 1), 4) receives g z and g z' + g' z on the fine grid of the chunk's slot.
+    For each (vehicle, chunk) pair, from the coarsest grid level to the finest: block b of 2 m grid points
+    (m = ``level_half_block``) rotates the level's chunk-start complex rows c to its centre (``rotation_*``),
+    sums Σ Re c_b cos θ_k and Σ Im c_b sin θ_k, θ_k = ω h (k + 1/2) (``block_*``), two harmonics a pass,
+    vectorised along k, and writes their difference and sum at the centre's upper and lower points; the end
+    point comes from e^{iω chunk_length} (``end_*``); the coarser level's Hermite cubic is then added at the
+    level's points. ``buffer`` (N, 2 (K + 1), 4) receives g z and g z' + g' z on the fine grid of the chunk's
+    slot.
     """
     n_harmonics = wavenumber.size
-    block_points = block_cos.shape[1]
+    block_points = block_cos.shape[1]  # the largest half block
     fine_points = level_points[0] + 1
     real = np.empty((4, n_harmonics))
     imag = np.empty((4, n_harmonics))
     turned_re = np.empty((4, n_harmonics))
     turned_im = np.empty((4, n_harmonics))
-    total = np.empty((4, block_points))
+    even = np.empty((4, block_points))
+    odd = np.empty((4, block_points))
     gain = np.empty(fine_points)
     gain_slope = np.empty(fine_points)
     unit = np.empty((4, fine_points))
@@ -580,25 +606,46 @@ def _chunk_kernel(vehicles, chunks, start, cos_start, sin_start, phasors, wavenu
             imag[0, i], imag[1, i], imag[2, i], imag[3, i] = left_im, right_im, w * left_re, w * right_re
         for level in range(level_first.size - 1, -1, -1):
             points = level_points[level] + 1
-            for block in range((points + block_points - 1) // block_points):
-                first_point = block * block_points
-                count = min(block_points, points - first_point)
+            half = level_half_block[level]
+            for block in range(level_points[level] // (2 * half)):
+                centre = block * 2 * half + half  # the block's points centre ± (k + 1/2), k < half
                 for i in range(level_first[level], level_stop[level]):
                     turn_c, turn_s = rotation_cos[block, i], rotation_sin[block, i]
                     for r in range(4):
                         turned_re[r, i] = real[r, i] * turn_c - imag[r, i] * turn_s
                         turned_im[r, i] = real[r, i] * turn_s + imag[r, i] * turn_c
-                total[:, :count] = 0.0
-                for i in range(level_first[level], level_stop[level]):
+                even[:, :half] = 0.0
+                odd[:, :half] = 0.0
+                for i in range(level_first[level], level_stop[level] - 1, 2):  # two harmonics a pass, summed first
                     a0, a1, a2, a3 = turned_re[0, i], turned_re[1, i], turned_re[2, i], turned_re[3, i]
                     b0, b1, b2, b3 = turned_im[0, i], turned_im[1, i], turned_im[2, i], turned_im[3, i]
-                    for j in range(count):
-                        tc, ts = block_cos[i, j], block_sin[i, j]
-                        total[0, j] += a0 * tc - b0 * ts
-                        total[1, j] += a1 * tc - b1 * ts
-                        total[2, j] += a2 * tc - b2 * ts
-                        total[3, j] += a3 * tc - b3 * ts
-                unit[:, first_point:first_point + count] = total[:, :count]
+                    p0, p1, p2, p3 = turned_re[0, i + 1], turned_re[1, i + 1], turned_re[2, i + 1], turned_re[3, i + 1]
+                    q0, q1, q2, q3 = turned_im[0, i + 1], turned_im[1, i + 1], turned_im[2, i + 1], turned_im[3, i + 1]
+                    for k in range(half):  # Σ Re c_b cos(ω h (k + 1/2)) and Σ Im c_b sin(ω h (k + 1/2))
+                        tc, ts, uc, us = block_cos[i, k], block_sin[i, k], block_cos[i + 1, k], block_sin[i + 1, k]
+                        even[0, k] += a0 * tc + p0 * uc
+                        even[1, k] += a1 * tc + p1 * uc
+                        even[2, k] += a2 * tc + p2 * uc
+                        even[3, k] += a3 * tc + p3 * uc
+                        odd[0, k] += b0 * ts + q0 * us
+                        odd[1, k] += b1 * ts + q1 * us
+                        odd[2, k] += b2 * ts + q2 * us
+                        odd[3, k] += b3 * ts + q3 * us
+                if (level_stop[level] - level_first[level]) % 2:  # an odd count: the last harmonic alone
+                    i = level_stop[level] - 1
+                    for r in range(4):
+                        for k in range(half):
+                            even[r, k] += turned_re[r, i] * block_cos[i, k]
+                            odd[r, k] += turned_im[r, i] * block_sin[i, k]
+                for r in range(4):  # Re(c_b e^{±iθ}) = Re c_b cos θ ∓ Im c_b sin θ
+                    for k in range(half):
+                        unit[r, centre + k] = even[r, k] - odd[r, k]
+                        unit[r, centre - 1 - k] = even[r, k] + odd[r, k]
+            for r in range(4):  # the chunk's end point from the chunk-start amplitudes and e^{iω chunk_length}
+                end = 0.0
+                for i in range(level_first[level], level_stop[level]):
+                    end += real[r, i] * end_cos[i] - imag[r, i] * end_sin[i]
+                unit[r, points - 1] = end
             if level < level_first.size - 1:  # the coarser level's Hermite cubic at this level's points
                 coarse_cells = level_points[level + 1]
                 ratio = level_points[level] // coarse_cells
