@@ -272,61 +272,62 @@ def _chain_kernel(accel_cog, omega, alpha, roll, pitch, seat_accel, gravity, fs,
                                  width, decay)
                 _store_vehicle(carried, first + lane, msdv_state, comfort_state, comfort_mean_square)
                 squared_sums[:, lane] = carried[_TOTAL]
-        for c in range(n_channels if width >= _NARROW else 0):  # one channel over the block's vehicles
-            metered = c >= n_msdv
-            # sections past a meter's own are pass-through ones, whose state stays zero
-            lanes[:_TOTAL, :width] = 0.0
-            for lane in range(width):
-                if metered:
-                    for s in range(comfort_state.shape[0]):
-                        lanes[2 * s, lane] = comfort_state[s, first + lane, c - n_msdv, 0]
-                        lanes[2 * s + 1, lane] = comfort_state[s, first + lane, c - n_msdv, 1]
-                else:
-                    for s in range(msdv_state.shape[0]):
-                        lanes[2 * s, lane] = msdv_state[s, first + lane, c, 0]
-                        lanes[2 * s + 1, lane] = msdv_state[s, first + lane, c, 1]
-                lanes[_TOTAL, lane] = 0.0
-                lanes[_MEAN_SQUARE, lane] = comfort_mean_square[first + lane, c - n_msdv] if metered else 0.0
-            signal = signals[signal_of_channel[c]]
-            g00, g01, g02, f01, f02 = sections[0, 0, c], sections[0, 1, c], sections[0, 2, c], sections[0, 3, c], \
-                sections[0, 4, c]
-            g10, g11, g12, f11, f12 = sections[1, 0, c], sections[1, 1, c], sections[1, 2, c], sections[1, 3, c], \
-                sections[1, 4, c]
-            g20, g21, g22, f21, f22 = sections[2, 0, c], sections[2, 1, c], sections[2, 2, c], sections[2, 3, c], \
-                sections[2, 4, c]
-            g30, g31, g32, f31, f32 = sections[3, 0, c], sections[3, 1, c], sections[3, 2, c], sections[3, 3, c], \
-                sections[3, 4, c]
-            for j in range(n_samples):  # the operations of _filter_channels, in its order, the vehicle axis innermost
+        else:
+            for c in range(n_channels):  # one channel over the block's vehicles
+                metered = c >= n_msdv
+                # sections past a meter's own are pass-through ones, whose state stays zero
+                lanes[:_TOTAL, :width] = 0.0
                 for lane in range(width):
-                    x = signal[j * width + lane]
-                    # transposed direct form II, as scipy.signal.sosfilt, section by section
-                    y = g00 * x + lanes[0, lane]
-                    lanes[0, lane] = g01 * x - f01 * y + lanes[1, lane]
-                    lanes[1, lane] = g02 * x - f02 * y
-                    x = g10 * y + lanes[2, lane]
-                    lanes[2, lane] = g11 * y - f11 * x + lanes[3, lane]
-                    lanes[3, lane] = g12 * y - f12 * x
-                    y = g20 * x + lanes[4, lane]
-                    lanes[4, lane] = g21 * x - f21 * y + lanes[5, lane]
-                    lanes[5, lane] = g22 * x - f22 * y
-                    x = g30 * y + lanes[6, lane]
-                    lanes[6, lane] = g31 * y - f31 * x + lanes[7, lane]
-                    lanes[7, lane] = g32 * y - f32 * x
-                    squared = x * x
-                    lanes[_TOTAL, lane] += squared
-                    # ISO 2631-1 eq. 4, discrete: y[n] = (1 − α) a_w² + α y[n−1]
-                    lanes[_MEAN_SQUARE, lane] = (1.0 - decay) * squared + decay * lanes[_MEAN_SQUARE, lane]
-            for lane in range(width):
-                if metered:
-                    for s in range(comfort_state.shape[0]):
-                        comfort_state[s, first + lane, c - n_msdv, 0] = lanes[2 * s, lane]
-                        comfort_state[s, first + lane, c - n_msdv, 1] = lanes[2 * s + 1, lane]
-                    comfort_mean_square[first + lane, c - n_msdv] = lanes[_MEAN_SQUARE, lane]
-                else:
-                    for s in range(msdv_state.shape[0]):
-                        msdv_state[s, first + lane, c, 0] = lanes[2 * s, lane]
-                        msdv_state[s, first + lane, c, 1] = lanes[2 * s + 1, lane]
-                squared_sums[c, lane] = lanes[_TOTAL, lane]
+                    if metered:
+                        for s in range(comfort_state.shape[0]):
+                            lanes[2 * s, lane] = comfort_state[s, first + lane, c - n_msdv, 0]
+                            lanes[2 * s + 1, lane] = comfort_state[s, first + lane, c - n_msdv, 1]
+                    else:
+                        for s in range(msdv_state.shape[0]):
+                            lanes[2 * s, lane] = msdv_state[s, first + lane, c, 0]
+                            lanes[2 * s + 1, lane] = msdv_state[s, first + lane, c, 1]
+                    lanes[_TOTAL, lane] = 0.0
+                    lanes[_MEAN_SQUARE, lane] = comfort_mean_square[first + lane, c - n_msdv] if metered else 0.0
+                signal = signals[signal_of_channel[c]]
+                g00, g01, g02, f01, f02 = (sections[0, 0, c], sections[0, 1, c], sections[0, 2, c],
+                                           sections[0, 3, c], sections[0, 4, c])
+                g10, g11, g12, f11, f12 = (sections[1, 0, c], sections[1, 1, c], sections[1, 2, c],
+                                           sections[1, 3, c], sections[1, 4, c])
+                g20, g21, g22, f21, f22 = (sections[2, 0, c], sections[2, 1, c], sections[2, 2, c],
+                                           sections[2, 3, c], sections[2, 4, c])
+                g30, g31, g32, f31, f32 = (sections[3, 0, c], sections[3, 1, c], sections[3, 2, c],
+                                           sections[3, 3, c], sections[3, 4, c])
+                for j in range(n_samples):  # _filter_channels' operations in its order, the vehicle axis innermost
+                    for lane in range(width):
+                        x = signal[j * width + lane]
+                        # transposed direct form II, as scipy.signal.sosfilt, section by section
+                        y = g00 * x + lanes[0, lane]
+                        lanes[0, lane] = g01 * x - f01 * y + lanes[1, lane]
+                        lanes[1, lane] = g02 * x - f02 * y
+                        x = g10 * y + lanes[2, lane]
+                        lanes[2, lane] = g11 * y - f11 * x + lanes[3, lane]
+                        lanes[3, lane] = g12 * y - f12 * x
+                        y = g20 * x + lanes[4, lane]
+                        lanes[4, lane] = g21 * x - f21 * y + lanes[5, lane]
+                        lanes[5, lane] = g22 * x - f22 * y
+                        x = g30 * y + lanes[6, lane]
+                        lanes[6, lane] = g31 * y - f31 * x + lanes[7, lane]
+                        lanes[7, lane] = g32 * y - f32 * x
+                        squared = x * x
+                        lanes[_TOTAL, lane] += squared
+                        # ISO 2631-1 eq. 4, discrete: y[n] = (1 − α) a_w² + α y[n−1]
+                        lanes[_MEAN_SQUARE, lane] = (1.0 - decay) * squared + decay * lanes[_MEAN_SQUARE, lane]
+                for lane in range(width):
+                    if metered:
+                        for s in range(comfort_state.shape[0]):
+                            comfort_state[s, first + lane, c - n_msdv, 0] = lanes[2 * s, lane]
+                            comfort_state[s, first + lane, c - n_msdv, 1] = lanes[2 * s + 1, lane]
+                        comfort_mean_square[first + lane, c - n_msdv] = lanes[_MEAN_SQUARE, lane]
+                    else:
+                        for s in range(msdv_state.shape[0]):
+                            msdv_state[s, first + lane, c, 0] = lanes[2 * s, lane]
+                            msdv_state[s, first + lane, c, 1] = lanes[2 * s + 1, lane]
+                    squared_sums[c, lane] = lanes[_TOTAL, lane]
         for lane in range(width):
             i = first + lane
             totals = squared_sums[:, lane]
