@@ -206,9 +206,11 @@ def _chain_kernel(accel_cog, omega, alpha, roll, pitch, seat_accel, gravity, fs,
                   coefficients, n_translational, seat_row, signal_of_channel, sections,
                   msdv_state, msdv_squared, msdv_increment,
                   comfort_state, comfort_mean_square, comfort_k_squared, comfort_occupant, decay, comfort_dose):
-    """Every channel (MSDV ones first, then comfort ones) over blocks of up to :data:`_BLOCK` vehicles, the innermost
-    loops over the block's vehicles (and samples) so that they vectorise. Each vehicle's own operations run in a fixed
-    order, whatever its place in its block, so its bits do not depend on N."""
+    """Every channel (MSDV ones first, then comfort ones) over blocks of up to :data:`_BLOCK` vehicles: the block's
+    inputs and its distinct signals with the (sample, vehicle) axis innermost, then the filters and sums with the
+    vehicle axis innermost, or in blocks under :data:`_NARROW` vehicles with the channel axis innermost
+    (:func:`_filter_channels`), so that the loops vectorise. Each vehicle's own operations run in one fixed order,
+    whatever its block and place in it, so its bits do not depend on N."""
     n_vehicles, n_samples = accel_cog.shape[0], accel_cog.shape[1]
     n_signals, n_channels = coefficients.shape[1], signal_of_channel.shape[0]
     n_msdv, n_seats = msdv_state.shape[2], seat_accel.shape[2]
