@@ -214,10 +214,15 @@ def _chain_kernel(accel_cog, omega, alpha, roll, pitch, seat_accel, gravity, fs,
     n_vehicles, n_samples = accel_cog.shape[0], accel_cog.shape[1]
     n_signals, n_channels = coefficients.shape[1], signal_of_channel.shape[0]
     n_msdv, n_seats = msdv_state.shape[2], seat_accel.shape[2]
-    inputs = np.zeros((_SEAT + n_seats, n_samples * _BLOCK))
-    signals = np.empty((n_signals, n_samples * _BLOCK))
+    # (samples × vehicles) columns of the widest block, so that a small batch allocates no more than it uses
+    n_columns_max = n_samples * min(_BLOCK, n_vehicles)
+    inputs = np.empty((_SEAT + n_seats, n_columns_max))
+    inputs[_ZERO] = 0.0
+    signals = np.empty((n_signals, n_columns_max))
     carried = np.empty((_MEAN_SQUARE + 1, n_channels))  # one vehicle's carried values (_load_vehicle)
-    lanes = np.empty((_MEAN_SQUARE + 1, _BLOCK))  # one channel's carried values over the block's vehicles
+    # one channel's carried values over the block's vehicles: rows _BLOCK apart, a compile-time distance, so that
+    # the filter loop needs no run-time overlap check between them
+    lanes = np.empty((_MEAN_SQUARE + 1, _BLOCK))
     squared_sums = np.empty((n_channels, _BLOCK))  # Σ a_w² of the step, per channel and vehicle
     channel_signals = np.empty(n_channels)  # one vehicle's channel signals at one sample (_filter_channels)
     t0, t1, t2 = inputs[_T], inputs[_T + 1], inputs[_T + 2]
