@@ -1,11 +1,12 @@
 """Policy steps per second of the kinetosis envs (0.1-s policy step, 5-ms physics step) beside highway-env.
 
-Cases: each registered env as a single env (``gym.make``; steps/s), as the native vector env at N = 64 and
-N = 256 (``gym.make_vec``; env-steps/s = N × batch steps/s), and highway-env's ``highway-fast-v0`` single env
-measured in the same run (its policy step is 1 s of simulated time at 5 Hz physics, so per simulated second
-it is 10× cheaper than it looks here). Actions are zeros (the speed held by the powertrain, the driver
-steering); episodes that end are reset outside the timed region. Each timed repeat is ``--steps`` policy steps
-(20 s of driving by default, several road chunks, so the periodic chunk refills are in every window); medians
+Cases: each registered env as a single env (``gym.make``; steps/s), as the native vector env at N = 64 and N = 256
+(``gym.make_vec``; env-steps/s = N × batch steps/s; the batch spread evenly along the route, as training batches
+are once their episodes drift apart, and in brackets all starting together at s = 0), and highway-env's ``highway-
+fast-v0`` single env measured in the same run (its policy step is 1 s of simulated time at 5 Hz physics, so per
+simulated second it is 10× cheaper than it looks here). Actions are zeros (the speed held by the powertrain, the
+driver steering); episodes that end are reset outside the timed region. Each timed repeat is ``--steps`` policy
+steps (20 s of driving by default, several road chunks, so the periodic chunk refills are in every window); medians
 over repeats. The process is pinned to one CPU core and BLAS to one thread, since the targets are per core; on a
 shared machine wall-clock figures scatter by ±20 % and more between runs, and ``--clock cpu`` (the process's CPU
 time) is the steadier measure of the one core's work; compare ratios within one run.
@@ -80,11 +81,23 @@ def _single_rate(env: gym.Env, steps: int, repeats: int) -> float:
     return _timed_steps_per_second(env, action, steps, repeats)
 
 
-def _vector_rate(env_id: str, n_envs: int, steps: int, repeats: int) -> float:
-    """Median env-steps/s (N × batch steps/s) of the native vector env."""
+SPREAD_FRACTION = 0.85
+"""The spread batch covers [0, SPREAD_FRACTION × route length]: no vehicle reaches the end in a timed window."""
+
+
+def _vector_rate(env_id: str, n_envs: int, steps: int, repeats: int, spread: bool) -> float:
+    """Median env-steps/s (N × batch steps/s) of the native vector env.
+
+    ``spread``: vehicle i starts at s = i / N × 0.85 of the route, as a training batch does once its episodes
+    have drifted apart (on BusBridge-v0 about 60 % of the route is on the floating bridge, whose deck motion
+    costs more than the approach); otherwise every vehicle starts at s = 0.
+    """
     env = gym.make_vec(env_id, num_envs=n_envs)
     actions = np.zeros(env.action_space.shape, dtype=env.action_space.dtype)
     env.reset(seed=0)
+    if spread:
+        simulation = env.simulation
+        simulation.frame[:, 0] = np.linspace(0.0, SPREAD_FRACTION * simulation.route.length, n_envs)
     for _ in range(5):
         env.step(actions)
     rates = []
@@ -214,7 +227,8 @@ def main() -> None:
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})
     print(f"load average (1, 5, 15 min): {', '.join(f'{load:.2f}' for load in os.getloadavg())} "
           f"on {os.cpu_count()} CPUs; this process pinned to one; {args.clock} clock")
-    print(f"{'case':44s} {'steps/s':>12s} {'target':>10s} {'ratio':>7s}")
+    print(f"{'case':44s} {'steps/s':>12s} {'target':>10s} {'ratio':>7s}  (vector: batch spread along the route; "
+          f"in brackets all at s = 0)")
     highway = _highway_rate(args.steps, args.repeats)
     if highway is not None:
         print(f"{'highway-fast-v0 (single, 1-s policy step)':44s} {highway:12,.0f} {'':>10s} {'':>7s}")
@@ -224,10 +238,11 @@ def main() -> None:
         if highway is not None:
             print(f"{'  ratio to highway-fast-v0':44s} {single / highway:12.2f}")
         for n_envs in args.sizes:
-            rate = _vector_rate(env_id, n_envs, args.steps, args.repeats)
+            rate = _vector_rate(env_id, n_envs, args.steps, args.repeats, spread=True)
+            at_start = _vector_rate(env_id, n_envs, args.steps, args.repeats, spread=False)
             target = VECTOR_TARGET if n_envs == 256 else None
             shown = f"{target:10,.0f} {rate / target:7.2f}" if target else f"{'':>10s} {'':>7s}"
-            print(f"{env_id + f' vector N={n_envs}':44s} {rate:12,.0f} {shown}")
+            print(f"{env_id + f' vector N={n_envs}':44s} {rate:12,.0f} {shown}  ({at_start:,.0f})")
     print(f"\n{'occupant signals + ISO meters, per step':44s} {'chain us':>9s} {'numpy us':>9s} {'ratio':>6s} "
           f"{'step us':>9s} {'share':>6s}")
     for env_id in ENV_IDS:

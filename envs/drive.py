@@ -346,7 +346,8 @@ class DriveSimulation:
         self.road = RoadProfile(self.route, n, float(self.vehicle.track_width[0]), seed=list(range(n)),
                                 common_profile=self.config.road_seed_common)
         # placeholder streams until the first reset gives every vehicle its own (per-vehicle, batch-independent)
-        self.wind = WindModel(self.storm, n, self.dt, seed=0) if self.config.wind else None
+        # the quasi-steady loads take the horizontal wind only: no vertical turbulence to generate
+        self.wind = WindModel(self.storm, n, self.dt, seed=0, vertical=False) if self.config.wind else None
         self.deck = (DeckMotionGenerator(self._bridge, self.storm, n, self.dt, seed=0)
                      if self._bridge is not None else None)
 

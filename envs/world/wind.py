@@ -293,7 +293,8 @@ def call_schedule(intervals: np.ndarray, n_samples: int) -> tuple[np.ndarray, np
 
 
 class TurbulenceGenerator:
-    """Online turbulence (u′, v′, w′) seen by N moving vehicles; see the module notes for the method.
+    """Online turbulence (u′, v′ and, unless ``vertical`` is False, w′) seen by N moving vehicles; see the module
+    notes for the method.
 
     Every vehicle draws from its own normal stream (:class:`~kinetosis.envs.world.noise.VehicleNormals`, SFC64
     generators unless Generators are given) and its OU update is computed element by element, so vehicle i's
@@ -310,10 +311,14 @@ class TurbulenceGenerator:
     seed : int, SeedSequence, Generator, None, or a sequence of N of those
         Vehicle i's stream: entry i of a sequence, else child i spawned from the one seed or Generator
         (:func:`~kinetosis.envs.world.noise.vehicle_generators`). Same seeds → same turbulence to the bit.
+    vertical : bool
+        Generate w′ too (True), or only the horizontal u′ and v′: the quasi-steady aerodynamic loads use only the
+        horizontal wind, so a vehicle simulation skips a third of the normals and updates.
     """
 
     def __init__(
-        self, wind: WindConditions | Storm, n_vehicles: int, dt: float, seed: SeedLike | Sequence[SeedLike] = None
+        self, wind: WindConditions | Storm, n_vehicles: int, dt: float, seed: SeedLike | Sequence[SeedLike] = None,
+        vertical: bool = True,
     ) -> None:
         if n_vehicles < 1:
             raise ValueError(f"n_vehicles must be >= 1, got {n_vehicles}")
@@ -322,20 +327,24 @@ class TurbulenceGenerator:
         self.wind = _wind(wind)
         self.n_vehicles = n_vehicles
         self.dt = float(dt)
-        # Standard deviation of each OU term, (3, K): σ_i √w_k.
-        self._term_std = self.wind.turbulence_std[:, None] * np.sqrt(OU_WEIGHTS)
+        self.n_components = len(COMPONENTS) if vertical else 2
+        """Components generated: u′, v′ (and w′), C = 3 or 2."""
+        components = slice(0, self.n_components)
+        # Standard deviation of each OU term, (C, K): σ_i √w_k.
+        self._term_std = self.wind.turbulence_std[components, None] * np.sqrt(OU_WEIGHTS)
         # 1.5 A_i L_i, m: c_i = 1.5 A_i L_i / U_eff (the order of _time_scale, so the bits agree)
-        self._spectrum_scale = 1.5 * self.wind.spectrum_constant.as_array() * self.wind.length_scale.as_array()
-        self.intervals = update_intervals(self.wind, self.dt)
+        self._spectrum_scale = (1.5 * self.wind.spectrum_constant.as_array()
+                                * self.wind.length_scale.as_array())[components]
+        self.intervals = update_intervals(self.wind, self.dt)[components]
         self._schedules: dict[int, tuple[np.ndarray, np.ndarray, int]] = {}
         generators = vehicle_generators(seed, n_vehicles, TURBULENCE_BIT_GENERATOR)
-        # OU terms x_ik, m/s, vehicles innermost (3, K, N), so the compiled updates run across vehicles in SIMD lanes
+        # OU terms x_ik, m/s, vehicles innermost (C, K, N), so the compiled updates run across vehicles in SIMD lanes
         self._terms = np.ascontiguousarray(np.moveaxis(self._stationary_states(generators), 0, -1))
         self._normals = VehicleNormals(generators, n_vehicles)
 
     @property
     def state(self) -> np.ndarray:
-        """OU terms x_ik of every vehicle, m/s, shape (N, 3, K) (a view: writing it sets the state)."""
+        """OU terms x_ik of every vehicle, m/s, shape (N, C, K) (a view: writing it sets the state)."""
         return np.moveaxis(self._terms, -1, 0)
 
     def reset(self, mask: np.ndarray | None = None, seeds: Sequence[SeedLike] | None = None) -> None:
@@ -361,7 +370,7 @@ class TurbulenceGenerator:
         self._normals.reseed(np.isin(np.arange(self.n_vehicles), chosen), generators)
 
     def _stationary_states(self, generators: list[np.random.Generator]) -> np.ndarray:
-        """OU terms drawn from their stationary law N(0, σ_i² w_k), one Generator per vehicle: (n, 3, K)."""
+        """OU terms drawn from their stationary law N(0, σ_i² w_k), one Generator per vehicle: (n, C, K)."""
         draws = np.stack([generator.standard_normal(self._term_std.shape) for generator in generators])
         return draws * self._term_std
 
@@ -375,7 +384,7 @@ class TurbulenceGenerator:
         return plan
 
     def sample(self, effective_speed: np.ndarray, n_samples: int) -> np.ndarray:
-        """The next n_samples of (u′, v′, w′), m/s, shape (N, n_samples, 3); sample i is at t + i Δt.
+        """The next n_samples of (u′, v′, w′), m/s, shape (N, n_samples, C); sample i is at t + i Δt.
 
         Parameters
         ----------
@@ -388,8 +397,8 @@ class TurbulenceGenerator:
         if effective_speed.shape != (self.n_vehicles,):
             raise ValueError(f"effective_speed must have shape ({self.n_vehicles},), got {effective_speed.shape}")
         intervals, offsets, count = self.schedule(n_samples)
-        time_scale = np.ascontiguousarray(_time_scale(self.wind, effective_speed).T)  # (3, N), s
-        output = np.empty((len(COMPONENTS), n_samples, self.n_vehicles))
+        time_scale = np.ascontiguousarray(_time_scale(self.wind, effective_speed)[:, : self.n_components].T)  # (C, N)
+        output = np.empty((self.n_components, n_samples, self.n_vehicles))
         _advance_turbulence(
             self._terms, time_scale, self._term_std, OU_TIME_FACTORS, intervals, offsets, self.dt,
             self._normals.draw(count), output,
@@ -501,7 +510,7 @@ class WindSample(NamedTuple):
     wind_angle : ndarray
         β of that wind relative to the heading, rad.
     vertical : ndarray
-        Vertical turbulence w′, m/s (not used by the quasi-steady loads).
+        Vertical turbulence w′, m/s (not used by the quasi-steady loads; NaN where the model does not generate it).
     relative_speed : ndarray
         V_rel, m/s.
     yaw_angle : ndarray
@@ -564,15 +573,15 @@ def wind_sample_numpy(
     effective_speed = np.cumsum(np.sqrt(along * along + across * across), axis=1)[:, -1] / n_samples
     intervals, _, count = turbulence.schedule(n_samples)
     fluctuation, turbulence.state[...] = advance_turbulence_numpy(
-        turbulence.state, _time_scale(wind, effective_speed), turbulence._term_std, intervals, turbulence.dt,
-        turbulence._normals.draw(count), n_samples,
+        turbulence.state, _time_scale(wind, effective_speed)[:, : turbulence.n_components], turbulence._term_std,
+        intervals, turbulence.dt, turbulence._normals.draw(count), n_samples,
     )
     output = np.empty((5, *shape))
     along_wind = wind.mean_speed + gust_speed + fluctuation[..., 0]
     cross_wind = fluctuation[..., 1]
     output[0] = np.sqrt(along_wind * along_wind + cross_wind * cross_wind)
     output[1] = mean_angle + np.arctan2(cross_wind, along_wind)
-    output[2] = fluctuation[..., 2]
+    output[2] = fluctuation[..., 2] if turbulence.n_components == 3 else np.nan  # w′ not generated: NaN
     # relative_wind with U cos β, U sin β expanded by the angle sum (U cos φ = along, U sin φ = cross)
     along = speed + (along_wind * cosine - cross_wind * sine)
     across = (along_wind * sine + cross_wind * cosine) - lateral_velocity - deck_lateral_velocity
@@ -662,7 +671,7 @@ def _wind_sample(
     heading, speed, lateral_velocity, deck_lateral_velocity, gust_speed, direction, mean_speed, spectrum_scale,
     terms, term_std, time_factors, intervals, offsets, dt, noise, output,
 ):
-    """Compiled :func:`wind_sample_numpy`: ``terms`` (3, K, N) advanced, ``output`` (5, N, n) filled.
+    """Compiled :func:`wind_sample_numpy`: ``terms`` (C, K, N) advanced, ``output`` (5, N, n) filled.
 
     Three passes: mean angle and U_eff per vehicle, the OU terms across vehicles (:func:`_advance_turbulence`),
     the relative wind per vehicle. The inputs are (1 or N, 1 or n) tables (:func:`_input_table`), copied row by
@@ -674,7 +683,8 @@ def _wind_sample(
     cosine = np.empty((n_vehicles, n_samples))
     sine = np.empty((n_vehicles, n_samples))
     relative_speed = np.empty(n_samples)
-    time_scale = np.empty((3, n_vehicles))
+    n_components = terms.shape[0]  # u′, v′ (and w′)
+    time_scale = np.empty((n_components, n_vehicles))
     for vehicle in range(n_vehicles):
         _vehicle_row(heading, vehicle, rows[0])
         _vehicle_row(speed, vehicle, rows[1])
@@ -692,9 +702,9 @@ def _wind_sample(
         for sample in range(n_samples):  # in sample order, as the reference's cumulative sum
             relative_speed_sum += relative_speed[sample]
         effective_speed = max(relative_speed_sum / n_samples, MIN_EFFECTIVE_SPEED)
-        for component in range(3):
+        for component in range(n_components):
             time_scale[component, vehicle] = spectrum_scale[component] / effective_speed
-    fluctuation = np.empty((3, n_samples, n_vehicles))
+    fluctuation = np.empty((n_components, n_samples, n_vehicles))
     _advance_turbulence(terms, time_scale, term_std, time_factors, intervals, offsets, dt, noise, fluctuation)
     for vehicle in range(n_vehicles):
         _vehicle_row(gust_speed, vehicle, rows[0])
@@ -706,7 +716,7 @@ def _wind_sample(
             cross_wind = fluctuation[1, sample, vehicle]
             output[0, vehicle, sample] = math.sqrt(along_wind * along_wind + cross_wind * cross_wind)
             output[1, vehicle, sample] += _atan2(cross_wind, along_wind)
-            output[2, vehicle, sample] = fluctuation[2, sample, vehicle]
+            output[2, vehicle, sample] = fluctuation[2, sample, vehicle] if n_components == 3 else np.nan
             cosine_, sine_ = cosine[vehicle, sample], sine[vehicle, sample]
             along = rows[1, sample] + (along_wind * cosine_ - cross_wind * sine_)
             across = (along_wind * sine_ + cross_wind * cosine_) - rows[2, sample] - rows[3, sample]
@@ -725,13 +735,16 @@ class WindModel:
         Physics sample interval Δt, s.
     seed : int, SeedSequence, Generator, None, or a sequence of N of those
         Per-vehicle turbulence streams (see :class:`TurbulenceGenerator`).
+    vertical : bool
+        Generate the vertical turbulence w′ (:attr:`WindSample.vertical`; NaN when False).
     """
 
     def __init__(
-        self, wind: WindConditions | Storm, n_vehicles: int, dt: float, seed: SeedLike | Sequence[SeedLike] = None
+        self, wind: WindConditions | Storm, n_vehicles: int, dt: float, seed: SeedLike | Sequence[SeedLike] = None,
+        vertical: bool = True,
     ) -> None:
         self.wind = _wind(wind)
-        self.turbulence = TurbulenceGenerator(self.wind, n_vehicles, dt, seed)
+        self.turbulence = TurbulenceGenerator(self.wind, n_vehicles, dt, seed, vertical=vertical)
         self._direction = self.wind.direction
         self._mean_speed = float(self.wind.mean_speed)
 

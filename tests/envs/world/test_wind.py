@@ -299,6 +299,33 @@ def test_wind_sample_kernel_matches_the_numpy_reference_over_calls():
     assert compiled.turbulence.state == pytest.approx(reference.turbulence.state, rel=1e-12, abs=1e-12)
 
 
+def test_horizontal_only_wind_keeps_u_and_v_and_skips_the_vertical_normals():
+    """vertical=False (the simulation's choice): two components, a third fewer normals, the u′, v′ spectra kept."""
+    full = TurbulenceGenerator(STORM, 2, 0.005, seed=1)
+    horizontal = TurbulenceGenerator(STORM, 48, 0.005, seed=4, vertical=False)
+    assert horizontal.state.shape[1] == 2
+    # the w′ terms' normals are gone: u′ and v′ keep their own schedule
+    assert horizontal.schedule(20)[2] == call_schedule(update_intervals(STORM, 0.005)[:2], 20)[2]
+    assert horizontal.schedule(20)[2] < 0.7 * full.schedule(20)[2]
+    speeds = np.full(48, 30.0)
+    series = np.concatenate([horizontal.sample(speeds, 20) for _ in range(600)], axis=1)
+    assert series.shape[-1] == 2
+    assert np.sqrt(np.mean(series**2, axis=(0, 1))) == pytest.approx(STORM.wind.turbulence_std[:2], rel=0.05)
+    frequency, psd = scipy.signal.welch(series, fs=200.0, nperseg=2000, axis=1)
+    band = (frequency >= 0.5) & (frequency <= 20.0)
+    for index, component in enumerate("uv"):
+        target = wind_spectrum(STORM, frequency[band], component, mean_speed=30.0)
+        assert np.abs(10 * np.log10(psd.mean(axis=0)[band, index] / target)).max() < 1.5, component
+    # the compiled pass and its numpy reference agree without w′, which reads NaN
+    compiled, reference = WindModel(STORM, 3, 0.005, 8, vertical=False), WindModel(STORM, 3, 0.005, 8, vertical=False)
+    heading, speed = np.random.default_rng(5).uniform(-7, 7, (3, 20)), np.array([10.0, 20.0, 30.0])
+    got = compiled.sample(heading, speed, 20)
+    expected = wind_sample_numpy(STORM, reference.turbulence, heading, speed, 20)
+    for field, values in zip(got._fields, expected, strict=True):
+        assert getattr(got, field) == pytest.approx(values, rel=1e-12, abs=1e-12, nan_ok=True), field
+    assert np.isnan(got.vertical).all()
+
+
 def test_wind_sample_relative_wind_agrees_with_relative_wind_of_its_own_wind():
     # independent route: relative_wind's trigonometric form on the returned wind speed and angle
     model = WindModel(STORM, 6, 0.005, 1)
