@@ -193,12 +193,18 @@ _N_SEATS = _N_Q - 7  # 11 coordinates = body (3) + two axles (2 each) + one heav
 _FORCE_COORDINATES = np.array([0, _ROLL, _PITCH, _FRONT_ROLL, _REAR_ROLL])
 # Kernel work vector u = [x (22), ξ (4), ξ̇ (4), Q on _FORCE_COORDINATES (5)]: offsets of its parts.
 _U_ROAD, _U_ROAD_RATE, _U_FORCE, _N_U = _N_X, _N_X + 4, _N_X + 8, _N_X + 13
+# The kernels compute q̈ only on the coordinates the outputs read: body heave, roll, pitch and the seats (the
+# seat bases sit on the body, so the axles' q̈ enters no output); the kernels' q̈ vector holds these, in this order.
+_ACCEL_COORDINATES = np.concatenate([[0, _ROLL, _PITCH], np.arange(_N_Q - _N_SEATS, _N_Q)])
+_N_ACCEL = len(_ACCEL_COORDINATES)
 # Row blocks of the packed kernel matrix, each transposed so that a product is a sum of contiguous columns (an
-# axpy that vectorises without reordering any sum): [Φ Γ_ξ Γ_ξ̇ Γ_Q]ᵀ (35 x 22); [A[n:] B[n:]]ᵀ (35 x 11, q̈ from
-# u); contact and seat rows on q (11 x 8): columns 0-3 k_t J_contact, columns 4-7 e_seat − J_seat base. The width
-# pads 22 to a multiple of the 4-double SIMD width (zero columns); the q̈ block uses the first half (11 + 1 pad).
-_M_RIDE, _M_ACCEL, _M_POINTS, _N_M_ROWS, _M_WIDTH = 0, _N_U, 2 * _N_U, 2 * _N_U + _N_Q, 24
-_COLUMNS_PER_PASS = 7  # columns of u added per pass over the outputs (divides _N_U = 35)
+# axpy that vectorises without reordering any sum): [Φ Γ_ξ Γ_ξ̇ Γ_Q]ᵀ (35 x 22); [A[n:] B[n:]]ᵀ on
+# _ACCEL_COORDINATES (35 x 7, q̈ from u); contact and seat rows on q (11 x 8): columns 0-3 k_t J_contact, columns
+# 4-7 e_seat − J_seat base; the seat rows on q̈ (7 x 4, their columns on _ACCEL_COORDINATES: the others are zero).
+# The width pads 22 to a multiple of the 4-double SIMD width (zero columns); the q̈ block uses the first 7 + 1 pad.
+_M_RIDE, _M_ACCEL, _M_POINTS, _M_SEAT_ACCEL = 0, _N_U, 2 * _N_U, 2 * _N_U + _N_Q
+_N_M_ROWS, _M_WIDTH = _M_SEAT_ACCEL + _N_ACCEL, 24
+_COLUMNS_PER_PASS = 7  # columns of u added per pass over the outputs (divides _N_U = 35 and _N_ACCEL = 7)
 # Kernel scalar vector: the named scalars above, then per wheel static load [N], k_t [N/m], C_α [N/rad].
 _S_STATIC, _S_TYRE, _S_CORNERING = _N_SCALARS, _N_SCALARS + 4, _N_SCALARS + 8
 # Columns of the packed kernel output (N, [n,] 28): v_x, v_y, ω_z, then the first column of each ChassisOutputs field.
@@ -280,6 +286,7 @@ class Bus:
         seat_rows = -self._seat_base_rows  # seat heave relative to its base: (e_seat − J_seat) q
         seat_rows[np.arange(len(self._seat_index)), self._seat_index] += 1.0
         self._point_rows = np.concatenate([self._load_rows, seat_rows]).T  # (11, 8), the _M_POINTS block
+        self._seat_accel_rows = np.ascontiguousarray(seat_rows[:, _ACCEL_COORDINATES].T)  # (7, 4), _M_SEAT_ACCEL
         self._n_inputs = n_inputs
         self._step_cache: dict[float, _StepMatrices] = {}
 
@@ -339,10 +346,11 @@ class Bus:
             kernel[_M_RIDE:_M_ACCEL, :_N_X] = np.hstack(
                 [transition, road_gain, road_rate_gain, force_gain[:, _FORCE_COORDINATES]]).T
             acceleration_input = self._acceleration_input
-            kernel[_M_ACCEL:_M_POINTS, :_N_Q] = np.hstack(
+            kernel[_M_ACCEL:_M_POINTS, :_N_ACCEL] = np.hstack(
                 [self._acceleration_state, acceleration_input[:, : 2 * m],
-                 acceleration_input[:, 2 * m + _FORCE_COORDINATES]]).T
-            kernel[_M_POINTS:, : self._point_rows.shape[1]] = self._point_rows
+                 acceleration_input[:, 2 * m + _FORCE_COORDINATES]])[_ACCEL_COORDINATES].T
+            kernel[_M_POINTS:_M_SEAT_ACCEL, : self._point_rows.shape[1]] = self._point_rows
+            kernel[_M_SEAT_ACCEL:, :_N_SEATS] = self._seat_accel_rows
             self._step_cache[key] = _StepMatrices(transition, road_gain, road_rate_gain, force_gain, kernel)
         return self._step_cache[key]
 
@@ -495,15 +503,16 @@ class Bus:
 
 
 @njit(cache=True, fastmath=False, boundscheck=False, inline="always")
-def _add_gain_product(matrices, first_row, u, out):
-    """out[r] += Σ_j matrices[first_row + j, r] u[j] for r < len(out) and j < _N_U (a transposed gain times u).
+def _add_gain_product(matrices, first_row, n_columns, u, out):
+    """out[r] += Σ_j matrices[first_row + j, r] u[j] for r < len(out) and j < ``n_columns`` (a transposed gain
+    times u; ``n_columns`` a multiple of _COLUMNS_PER_PASS).
 
     Each sum runs j = 0, 1, ... as in a plain loop (the same bits), but seven columns are added per pass over
     ``out``: at these sizes the set-up of each vectorised pass over r costs more than its arithmetic. The bound
     on r is read from ``out`` at run time: with a compile-time bound LLVM unrolls the loop into scalar code.
     """
     width = out.shape[0]
-    for j in range(first_row, first_row + _N_U, _COLUMNS_PER_PASS):
+    for j in range(first_row, first_row + n_columns, _COLUMNS_PER_PASS):
         offset = j - first_row
         u0, u1, u2, u3 = u[offset], u[offset + 1], u[offset + 2], u[offset + 3]
         u4, u5, u6 = u[offset + 4], u[offset + 5], u[offset + 6]
@@ -514,14 +523,14 @@ def _add_gain_product(matrices, first_row, u, out):
 
 
 @njit(cache=True, fastmath=False, boundscheck=False, inline="always")
-def _point_sums(matrices, column, q):
-    """Σ_j matrices[_M_POINTS + j, column + c] q[j] over the 11 coordinates for c = 0..3 (the four wheels or seats).
+def _point_sums(matrices, first_row, n_rows, column, q):
+    """Σ_j matrices[first_row + j, column + c] q[j] over j < ``n_rows`` for c = 0..3 (the four wheels or seats).
 
     Four sums kept in registers: accumulated in an array, each addition would wait on a store-to-load round trip.
     """
     sum_0 = sum_1 = sum_2 = sum_3 = 0.0
-    for j in range(_N_Q):
-        row = _M_POINTS + j
+    for j in range(n_rows):
+        row = first_row + j
         q_j = q[j]
         sum_0 += matrices[row, column] * q_j
         sum_1 += matrices[row, column + 1] * q_j
@@ -538,7 +547,7 @@ def _held_forces(u, speed, lateral, yaw_rate, steer, cos_d, sin_d, sin_grade, fx
     Reads x and ξ from the work vector ``u`` and the wind loads (6) from ``wind``, fills ``loads`` (4) and
     ``slips`` (2), writes the held forces Q into ``u[_U_FORCE:]`` and returns (a_x, a_y, ω̇_z) [m/s², m/s², rad/s²].
     """
-    contact = _point_sums(matrices, 0, u)  # k_t z_contact per wheel
+    contact = _point_sums(matrices, _M_POINTS, _N_Q, 0, u)  # k_t z_contact per wheel
     for w in range(4):  # static + tyre deflection force k_t (ξ − z_contact)
         loads[w] = s[_S_STATIC + w] - contact[w] + s[_S_TYRE + w] * u[_U_ROAD + w]
     slip_speed = max(speed, s[_MIN_SLIP_SPEED])
@@ -573,7 +582,8 @@ def _bus_step(state, i, k, steer, axle_force_x, road_z, road_zdot, ground_vy, ae
 
     Advances ``state[i]`` in place and writes the packed outputs into ``out[i, k]``; inputs are indexed
     [i, k, ...] in place (no views, whose reference counting would cost more than the copies). ``u`` (35),
-    ``new_x`` (_M_WIDTH), ``q_accel`` (_M_WIDTH / 2), ``wind`` (6), ``loads`` (4) and ``slips`` (2) are scratch.
+    ``new_x`` (_M_WIDTH), ``q_accel`` (_M_WIDTH / 2: q̈ on _ACCEL_COORDINATES, then zero pads, measured faster here
+    than a width of 8), ``wind`` (6), ``loads`` (4) and ``slips`` (2) are scratch.
     """
     for j in range(_N_X):
         u[j] = state[i, j]
@@ -591,7 +601,7 @@ def _bus_step(state, i, k, steer, axle_force_x, road_z, road_zdot, ground_vy, ae
     speed_rate = accel_x + lateral * yaw_rate
     lateral_rate = accel_y - speed * yaw_rate
     new_x[:] = 0.0
-    _add_gain_product(matrices, _M_RIDE, u, new_x)  # exact ride step x' = Φ x + Γ_ξ ξ + Γ_ξ̇ ξ̇ + Γ_Q Q
+    _add_gain_product(matrices, _M_RIDE, _N_U, u, new_x)  # exact ride step x' = Φ x + Γ_ξ ξ + Γ_ξ̇ ξ̇ + Γ_Q Q
     speed = max(speed + dt * speed_rate, 0.0)
     lateral = lateral + dt * lateral_rate
     yaw_rate = yaw_rate + dt * yaw_accel
@@ -604,7 +614,7 @@ def _bus_step(state, i, k, steer, axle_force_x, road_z, road_zdot, ground_vy, ae
     accel_x, accel_y, yaw_accel = _held_forces(u, speed, lateral, yaw_rate, steer_k, cos_d, sin_d, sin_grade,
                                                fx_front, fx_rear, ground_vy_k, wind, matrices, s, loads, slips)
     q_accel[:] = 0.0
-    _add_gain_product(matrices, _M_ACCEL, u, q_accel)  # q̈ = A[n:] x + B[n:] [ξ, ξ̇, Q] at the end of the step
+    _add_gain_product(matrices, _M_ACCEL, _N_U, u, q_accel)  # q̈ = A[n:] x + B[n:] [ξ, ξ̇, Q] at the step's end
     out[i, k, 0], out[i, k, 1], out[i, k, 2] = speed, lateral, yaw_rate
     out[i, k, _O_ACCEL] = accel_x + s[_PITCH_DEPTH] * q_accel[_PITCH]
     out[i, k, _O_ACCEL + 1] = accel_y - s[_ROLL_DEPTH] * q_accel[_ROLL]
@@ -617,11 +627,11 @@ def _bus_step(state, i, k, steer, axle_force_x, road_z, road_zdot, ground_vy, ae
     out[i, k, _O_ANGULAR_ACCEL + 2] = yaw_accel
     out[i, k, _O_ROLL] = new_x[_ROLL]
     out[i, k, _O_PITCH] = new_x[_PITCH]
-    seat_heave = _point_sums(matrices, 4, new_x)  # (e_seat − J_seat base) q
-    seat_heave_accel = _point_sums(matrices, 4, q_accel)  # (e_seat − J_seat base) q̈
+    seat_heave = _point_sums(matrices, _M_POINTS, _N_Q, 4, new_x)  # (e_seat − J_seat base) q
+    seat_accel = _point_sums(matrices, _M_SEAT_ACCEL, _N_ACCEL, 0, q_accel)  # (e_seat − J_seat base) q̈
     for seat in range(_N_SEATS):
         out[i, k, _O_SEAT + seat] = seat_heave[seat]
-        out[i, k, _O_SEAT_ACCEL + seat] = seat_heave_accel[seat]
+        out[i, k, _O_SEAT_ACCEL + seat] = seat_accel[seat]
     for w in range(4):
         out[i, k, _O_LOADS + w] = loads[w]
     out[i, k, _O_SLIPS] = slips[0]
@@ -639,13 +649,13 @@ _STEER, _COS_STEER, _SIN_STEER, _SIN_GRADE, _FX_FRONT, _FX_REAR, _GROUND_VY, _N_
 
 
 @njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
-def _add_gain_product_lanes(matrices, first_row, u, out, lanes):
-    """out[r, l] += Σ_j matrices[first_row + j, r] u[j, l] for r < len(out), j < _N_U and lanes l < ``lanes``.
+def _add_gain_product_lanes(matrices, first_row, n_columns, u, out, lanes):
+    """out[r, l] += Σ_j matrices[first_row + j, r] u[j, l] for r < len(out), j < ``n_columns``, lanes l < ``lanes``.
 
     The sums run j = 0, 1, ... in passes of _COLUMNS_PER_PASS columns, as in :func:`_add_gain_product`.
     """
     width = out.shape[0]
-    for j in range(first_row, first_row + _N_U, _COLUMNS_PER_PASS):
+    for j in range(first_row, first_row + n_columns, _COLUMNS_PER_PASS):
         offset = j - first_row
         for r in range(width):
             m0, m1, m2, m3 = matrices[j, r], matrices[j + 1, r], matrices[j + 2, r], matrices[j + 3, r]
@@ -719,7 +729,8 @@ def _held_forces_lanes(u, motion, steering, wind, matrices, s, loads, slips, tan
 
 @njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
 def _bus_block(state, first, lanes, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade, matrices, s,
-               out, u, new_x, q_accel, motion, steering, wind, loads, slips, tangents, accelerations, seat_sums):
+               out, u, new_x, q_accel, motion, steering, wind, loads, slips, tangents, accelerations, seat_heave,
+               seat_accel):
     """All substeps of buses ``first`` .. ``first + lanes - 1`` (``lanes`` ≤ _LANES), as :func:`_bus_step` does
     for one: ``u[:_N_X]`` carries the block's ride state between substeps, ``motion`` its v_x, v_y, ω_z.
     The remaining arguments after ``out`` are (rows, _LANES) scratch."""
@@ -748,7 +759,7 @@ def _bus_block(state, first, lanes, dt, steer, axle_force_x, road_z, road_zdot, 
         for r in range(_N_X):
             for lane in range(lanes):
                 new_x[r, lane] = 0.0
-        _add_gain_product_lanes(matrices, _M_RIDE, u, new_x, lanes)  # exact ride step x' = Φ x + Γ_ξ ξ + ... + Γ_Q Q
+        _add_gain_product_lanes(matrices, _M_RIDE, _N_U, u, new_x, lanes)  # exact ride step x' = Φ x + ... + Γ_Q Q
         for lane in range(lanes):
             speed, lateral, yaw_rate = motion[0, lane], motion[1, lane], motion[2, lane]
             speed_rate = accelerations[0, lane] + lateral * yaw_rate
@@ -763,12 +774,15 @@ def _bus_block(state, first, lanes, dt, steer, axle_force_x, road_z, road_zdot, 
             for lane in range(lanes):
                 u[_U_ROAD + w, lane] = u[_U_ROAD + w, lane] + dt * u[_U_ROAD_RATE + w, lane]
         _held_forces_lanes(u, motion, steering, wind, matrices, s, loads, slips, tangents, accelerations, lanes)
-        for r in range(_N_Q):
+        for r in range(_N_ACCEL):
             for lane in range(lanes):
                 q_accel[r, lane] = 0.0
-        _add_gain_product_lanes(matrices, _M_ACCEL, u, q_accel, lanes)  # q̈ = A[n:] x + B[n:] [ξ, ξ̇, Q]
-        _point_sums_lanes(matrices, 4, u, seat_sums, lanes)  # (e_seat − J_seat base) q
-        _point_sums_lanes(matrices, 4, q_accel, seat_sums[4:], lanes)  # (e_seat − J_seat base) q̈
+        _add_gain_product_lanes(matrices, _M_ACCEL, _N_U, u, q_accel, lanes)  # q̈ = A[n:] x + B[n:] [ξ, ξ̇, Q]
+        _point_sums_lanes(matrices, 4, u, seat_heave, lanes)  # (e_seat − J_seat base) q
+        for seat in range(_N_SEATS):
+            for lane in range(lanes):
+                seat_accel[seat, lane] = 0.0
+        _add_gain_product_lanes(matrices, _M_SEAT_ACCEL, _N_ACCEL, q_accel, seat_accel, lanes)  # and q̈
         for lane in range(lanes):  # scatter the packed outputs
             i = first + lane
             out[i, k, 0], out[i, k, 1], out[i, k, 2] = motion[0, lane], motion[1, lane], motion[2, lane]
@@ -784,8 +798,8 @@ def _bus_block(state, first, lanes, dt, steer, axle_force_x, road_z, road_zdot, 
             out[i, k, _O_ROLL] = u[_ROLL, lane]
             out[i, k, _O_PITCH] = u[_PITCH, lane]
             for seat in range(_N_SEATS):
-                out[i, k, _O_SEAT + seat] = seat_sums[seat, lane]
-                out[i, k, _O_SEAT_ACCEL + seat] = seat_sums[_N_SEATS + seat, lane]
+                out[i, k, _O_SEAT + seat] = seat_heave[seat, lane]
+                out[i, k, _O_SEAT_ACCEL + seat] = seat_accel[seat, lane]
             for w in range(4):
                 out[i, k, _O_LOADS + w] = loads[w, lane]
             out[i, k, _O_SLIPS] = slips[0, lane]
@@ -815,15 +829,16 @@ def _bus_kernel(state, dt, steer, axle_force_x, road_z, road_zdot, ground_vy, ae
                 _bus_step(state, i, k, steer, axle_force_x, road_z, road_zdot, ground_vy, aero, grade, dt, matrices,
                           s, out, u, new_x, q_accel, wind, loads, slips)
         return
-    u, new_x, q_accel = np.empty((_N_U, _LANES)), np.empty((_N_X, _LANES)), np.empty((_N_Q, _LANES))
+    u, new_x, q_accel = np.empty((_N_U, _LANES)), np.empty((_N_X, _LANES)), np.empty((_N_ACCEL, _LANES))
     motion, steering, wind = np.empty((3, _LANES)), np.empty((_N_STEERING_ROWS, _LANES)), np.empty((6, _LANES))
     loads, slips, tangents = np.empty((4, _LANES)), np.empty((2, _LANES)), np.empty((2, _LANES))
-    accelerations, seat_sums = np.empty((3, _LANES)), np.empty((2 * _N_SEATS, _LANES))
+    accelerations = np.empty((3, _LANES))
+    seat_heave, seat_accel = np.empty((_N_SEATS, _LANES)), np.empty((_N_SEATS, _LANES))
     for first in range(0, n_vehicles, _LANES):  # one call site, width known at run time: the block compiles once,
         # and LLVM vectorises its short loops over the lanes (at a compile-time width it may unroll them into scalars)
         _bus_block(state, first, min(_LANES, n_vehicles - first), dt, steer, axle_force_x, road_z, road_zdot,
                    ground_vy, aero, grade, matrices, s, out, u, new_x, q_accel, motion, steering, wind, loads, slips,
-                   tangents, accelerations, seat_sums)
+                   tangents, accelerations, seat_heave, seat_accel)
 
 
 @njit(cache=True, fastmath=False, boundscheck=False)
