@@ -584,15 +584,13 @@ class DriveSimulation:
         return static, np.asarray(self.powertrain.params.drive.axle_share) > 0
 
     def _wheel_inputs(self, elevation, speed) -> tuple[np.ndarray, np.ndarray]:
-        """Road z and ż under each wheel (N, k, n_wheels) in wheel order FL, FR, RL, RR."""
-        n, k = speed.shape[0], elevation.z_left.shape[1]
-        z = np.empty(elevation.z_left.shape + (2,))  # (N, k, n_axles, 2): left, right
-        z[..., 0] = elevation.z_left
-        z[..., 1] = elevation.z_right
+        """Road z [m] and ż = v dz/ds [m/s] under each wheel (N, k, n_wheels) in wheel order FL, FR, RL, RR."""
+        n, k, n_axles = elevation.z_left.shape
+        z = np.empty((n, k, 2 * n_axles))
         zdot = np.empty_like(z)
-        np.multiply(speed[:, None, None], elevation.slope_left, out=zdot[..., 0])
-        np.multiply(speed[:, None, None], elevation.slope_right, out=zdot[..., 1])
-        return z.reshape(n, k, -1), zdot.reshape(n, k, -1)
+        _interleave_wheels(elevation.z_left, elevation.z_right, elevation.slope_left, elevation.slope_right, speed,
+                           z, zdot)
+        return z, zdot
 
     def _add_deck_inputs(self, axle_s, speed, road_z, road_zdot) -> np.ndarray:
         """Add the deck's heave and roll under each wheel to ``road_z``, ``road_zdot`` (N, k, n_wheels) in place.
@@ -779,6 +777,18 @@ def termination_reasons(chassis_state, speed_column, finite_terms, frame, wheel_
         reason[i] = code
         any_blowup = any_blowup or blowup
     return any_blowup
+
+
+@numba.njit(cache=True, fastmath=False)
+def _interleave_wheels(z_left, z_right, slope_left, slope_right, speed, z, zdot):
+    """The left and right tracks (N, k, n_axles) into wheel order (N, k, 2 n_axles), and ż = v · dz/ds."""
+    for i in range(z.shape[0]):
+        for j in range(z.shape[1]):
+            for axle in range(z_left.shape[2]):
+                z[i, j, 2 * axle] = z_left[i, j, axle]
+                z[i, j, 2 * axle + 1] = z_right[i, j, axle]
+                zdot[i, j, 2 * axle] = speed[i] * slope_left[i, j, axle]
+                zdot[i, j, 2 * axle + 1] = speed[i] * slope_right[i, j, axle]
 
 
 @numba.njit(cache=True, fastmath=False)
