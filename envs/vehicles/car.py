@@ -73,7 +73,7 @@ from kinetosis.envs.config import FrozenModel, load_yaml, resolve_config, tagged
 from kinetosis.envs.vehicles.discretise import discretise_zoh
 from kinetosis.envs.vehicles.multibody import Body, Element, LinearSystem, assemble
 from kinetosis.envs.vehicles.protocol import ChassisInputs, ChassisOutputs
-from kinetosis.envs.vehicles.tyres import brush_lateral_force
+from kinetosis.envs.vehicles.tyres import brush_lateral_force, brush_lateral_force_select
 from numba import njit
 from pydantic import Field, PositiveFloat, model_validator
 
@@ -564,24 +564,6 @@ _N_OUTPUT_ROWS = 4  # rows of the output block: heave, roll, pitch accelerations
 
 
 @njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
-def _brush_force_select(tan_slip, vertical_load, cornering_stiffness, friction):
-    """:func:`~.tyres.brush_lateral_force_scalar` from σ = tan α as selects, so that a loop over lanes vectorises.
-
-    The scalar function's operations in its order (the same bits for F_z > 0); a lifted tyre (F_z ≤ 0) evaluates
-    the formula at F_z = 1 N, which cannot divide by zero, and selects 0.
-    """
-    lifted = vertical_load <= 0.0
-    force_limit = friction * (1.0 if lifted else vertical_load)
-    theta_sigma = cornering_stiffness * tan_slip / (3.0 * force_limit)  # θσ, θ = C_α / (3 μ F_z)
-    magnitude = abs(theta_sigma)
-    sliding = force_limit if tan_slip > 0.0 else -force_limit  # full sliding: |σ| ≥ 1/θ
-    # Pacejka brush model, parabolic pressure: F_y = 3 μ F_z θσ (1 − |θσ| + (θσ)²/3)
-    adhesion = 3.0 * force_limit * theta_sigma * (1.0 - magnitude + theta_sigma * theta_sigma / 3.0)
-    force = sliding if magnitude >= 1.0 else adhesion
-    return 0.0 if lifted else force
-
-
-@njit(cache=True, fastmath=False, boundscheck=False, error_model="numpy", inline="always")
 def _wheel_loads_lanes(p, static, motion, ride, drive, aero, loads, lanes):
     """Lane form of :func:`_wheel_loads_numpy` from the accelerations in ``motion[3:5]`` and the wheel heaves in
     ``ride[3:7]``, the road in ``ride[14:18]``; writes F_z [N] into ``loads`` (4, lanes), same operation order."""
@@ -702,13 +684,13 @@ def _car_block(state, first, lanes, steer, axle_force, road_z, road_zdot, ground
             carried_0, carried_1, carried_2, carried_3 = max(load_0, 0.0), max(load_1, 0.0), max(load_2, 0.0), max(
                 load_3, 0.0)
             tan_front, tan_rear = tyre[_TAN_FRONT, lane], tyre[_TAN_REAR, lane]
-            fy_front = (_brush_force_select(tan_front, load_0, per_load_front * max(carried_0, 1.0),
+            fy_front = (brush_lateral_force_select(tan_front, load_0, per_load_front * max(carried_0, 1.0),
                                             tyre[_FRICTION, lane])
-                        + _brush_force_select(tan_front, load_1, per_load_front * max(carried_1, 1.0),
+                        + brush_lateral_force_select(tan_front, load_1, per_load_front * max(carried_1, 1.0),
                                               tyre[_FRICTION + 1, lane]))
-            fy_rear = (_brush_force_select(tan_rear, load_2, per_load_rear * max(carried_2, 1.0),
+            fy_rear = (brush_lateral_force_select(tan_rear, load_2, per_load_rear * max(carried_2, 1.0),
                                            tyre[_FRICTION + 2, lane])
-                       + _brush_force_select(tan_rear, load_3, per_load_rear * max(carried_3, 1.0),
+                       + brush_lateral_force_select(tan_rear, load_3, per_load_rear * max(carried_3, 1.0),
                                              tyre[_FRICTION + 3, lane]))
             fx_front = tyre[_FX, lane] + tyre[_FX + 1, lane]
             fx_rear = tyre[_FX + 2, lane] + tyre[_FX + 3, lane]
