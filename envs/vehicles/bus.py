@@ -748,9 +748,10 @@ def _bus_block(state, first, lanes, dt, steer, axle_force_x, road_z, road_zdot, 
                 u[_U_ROAD_RATE + w, lane] = road_zdot[i, k, w]
             for c in range(6):
                 wind[c, lane] = aero[i, k, c]
+            if k == 0 or steer[i, k] != steer[i, k - 1]:  # a steer held over the substeps: one cos, one sin
+                steering[_COS_STEER, lane] = np.cos(steer[i, k])
+                steering[_SIN_STEER, lane] = np.sin(steer[i, k])
             steering[_STEER, lane] = steer[i, k]
-            steering[_COS_STEER, lane] = np.cos(steer[i, k])
-            steering[_SIN_STEER, lane] = np.sin(steer[i, k])
             steering[_SIN_GRADE, lane] = grade[i, k] / np.sqrt(1.0 + grade[i, k] * grade[i, k])
             steering[_FX_FRONT, lane] = axle_force_x[i, k, 0]
             steering[_FX_REAR, lane] = axle_force_x[i, k, 1]
