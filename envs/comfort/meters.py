@@ -304,8 +304,8 @@ class ComfortMeter:
         self._axis_mean_square[...] = running[..., -1]
         # ISO 2631-1 eq. 9: a_v² = Σ k_i² a_w,i²
         return ComfortStep(
-            total_mean_square=self._axis_mean_square @ self.k_squared,
-            dose_increment=(squared.sum(axis=-1) @ self.k_squared) / self.fs,
+            total_mean_square=_k_weighted_total(self._axis_mean_square, self.k_squared),
+            dose_increment=_k_weighted_total(squared.sum(axis=-1), self.k_squared) / self.fs,
         )
 
     def buffers(self) -> StreamingBuffers:
@@ -322,7 +322,7 @@ class ComfortMeter:
     @property
     def total_mean_square(self) -> np.ndarray:
         """Current running a_v² = Σ k_i² y_i in m²/s⁴, shape ``shape``."""
-        return self._axis_mean_square @ self.k_squared
+        return _k_weighted_total(self._axis_mean_square, self.k_squared)
 
     def reset(self, mask=None) -> None:
         """Restart filters and running values, for all vehicles or those where ``mask`` (shape (N,)) is True."""
@@ -332,3 +332,12 @@ class ComfortMeter:
         else:
             self._filter_state[:, _filter_mask(mask, self.shape).reshape(-1)] = 0.0
         self._axis_mean_square[slice(None) if mask is None else mask] = 0.0
+
+
+def _k_weighted_total(per_axis: np.ndarray, k_squared: np.ndarray) -> np.ndarray:
+    """Σ_i k_i² x_i over the last axis (ISO 2631-1 eq. 9), summed row by row.
+
+    Not a matmul: BLAS would treat the leading axes as one batch, and its blocking (so the low bits of each
+    row) can depend on the batch size; an elementwise product summed along each row cannot.
+    """
+    return (per_axis * k_squared).sum(axis=-1)

@@ -139,7 +139,9 @@ class Driver:
         preview_curvature = self._preview(preview_curvature, np.shape(speed)[0], "preview_curvature")
         lookahead = self.steering_preview
         # Coulter 1992: κ = 2 y_p / L_p², y_p linearised in e_y, e_ψ (module docstring)
-        curvature = preview_curvature @ self.feedforward_weights - 2.0 * (e_y + lookahead * e_psi) / lookahead**2
+        # the feed-forward sum row by row, not as a matmul (BLAS's blocking could make a row's bits depend on N)
+        feedforward = (preview_curvature * self.feedforward_weights).sum(axis=1)
+        curvature = feedforward - 2.0 * (e_y + lookahead * e_psi) / lookahead**2
         steer = (self.params.wheelbase + self.params.understeer_gradient * speed**2) * curvature  # δ = L κ + K_us a_y
         return np.clip(steer, -self.params.steer_max, self.params.steer_max)
 
