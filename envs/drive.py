@@ -600,7 +600,7 @@ class DriveSimulation:
         span = self._bridge_span
         position = axle_s - span.start
         on = (position >= 0) & (position <= span.length)
-        deck = self.deck.step(np.where(on, position, -1.0), along_deck_speed=speed)
+        deck = self.deck.step(np.where(on, position, -1.0), along_deck_speed=speed, acceleration=False)
         sway = np.empty(speed.shape + (road_z.shape[1],))
         _add_deck_heave_and_roll(deck.displacement, deck.velocity, self._half_track, road_z, road_zdot, sway)
         return sway

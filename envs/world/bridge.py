@@ -274,13 +274,14 @@ class DeckMotion:
         Lateral (m), vertical (m), roll (rad).
     velocity : ndarray
         Their time derivatives along the axle's path (m/s, m/s, rad/s).
-    acceleration : ndarray
-        Second time derivatives along the path (m/s², m/s², rad/s²).
+    acceleration : ndarray or None
+        Second time derivatives along the path (m/s², m/s², rad/s²); None where the step was asked for
+        displacement and velocity only.
     """
 
     displacement: np.ndarray
     velocity: np.ndarray
-    acceleration: np.ndarray
+    acceleration: np.ndarray | None
 
 
 class DeckMotionGenerator:
@@ -392,7 +393,8 @@ class DeckMotionGenerator:
     def _state_shape(self) -> tuple[int, int]:
         return (self.modes.number.size, 3)
 
-    def step(self, arc_position: np.ndarray, along_deck_speed: np.ndarray | None = None) -> DeckMotion:
+    def step(self, arc_position: np.ndarray, along_deck_speed: np.ndarray | None = None,
+             acceleration: bool = True) -> DeckMotion:
         """Advance n_samples physics samples and return the motion at each axle.
 
         Parameters
@@ -404,6 +406,9 @@ class DeckMotionGenerator:
             ṡ, m/s. If given, velocity and acceleration include the convective terms of moving along the
             mode shapes, d/dt u(s(t), t) = Σ (φ q̇ + ṡ φ' q) and Σ (φ q̈ + 2ṡ φ' q̇ + ṡ² φ'' q) (s̈ neglected);
             otherwise they are the local derivatives at fixed s.
+        acceleration : bool
+            Synthesise the acceleration too (True), or displacement and velocity only (False: the road input
+            of a chassis takes z and ż, and the acceleration's terms are the costliest part of the synthesis).
 
         Returns
         -------
@@ -430,14 +435,14 @@ class DeckMotionGenerator:
                 )
             speed = speed.reshape(self.n_vehicles, -1)
         noise = self._normals.draw(schedule.noise_shape)
-        motion = np.empty((3, *arc_position.shape, len(FAMILIES)))
+        motion = np.empty((3 if acceleration else 2, *arc_position.shape, len(FAMILIES)))
         _deck_step(
             self._state, noise, schedule.update_counts, schedule.transitions, schedule.noise_gains,
             schedule.hermite_basis, self._mode_constants, self._mode_indices, arc_position, speed,
             along_deck_speed is not None, self.bridge.length, motion,
         )
         self.time += n_samples * self.dt
-        return DeckMotion(motion[0], motion[1], motion[2])
+        return DeckMotion(motion[0], motion[1], motion[2] if acceleration else None)
 
     def _discretisation(self, n_steps: int) -> tuple[np.ndarray, np.ndarray]:
         """Per-mode Φ = exp(A h) and noise gain G, G Gᵀ = P − Φ P Φᵀ, each (M, 3, 3), for h = n_steps Δt.
@@ -647,7 +652,8 @@ def synthesise_numpy(
 def _synthesise_vehicle(
     modal, arc_position, speed, has_speed, vehicle, mode_constants, mode_indices, bridge_length, scratch, motion,
 ):  # pragma: no cover - compiled; checked against synthesise_numpy
-    """Compiled :func:`synthesise_numpy` for vehicle v into ``motion[:, v]`` (3, n, n_axles, 3).
+    """Compiled :func:`synthesise_numpy` for vehicle v into ``motion[:, v]`` (Q, n, n_axles, 3); Q = 2 leaves out
+    the acceleration.
 
     ``modal`` (3, M, n) holds c q, c q̇, c q̈ of the vehicle's realisation; ``arc_position`` is (N, n, n_axles),
     ``speed`` (N, 1) or (N, n) is ṡ. sin(jθ), cos(jθ) come by recurrence from one libm sine and cosine per
@@ -678,7 +684,14 @@ def _synthesise_vehicle(
         for mode in range(mode_indices.shape[1]):
             number, cosine, k = mode_indices[0, mode], cosine_row + mode_indices[0, mode], mode_constants[3, mode]
             u = sums_row + 3 * mode_indices[1, mode]  # rows u, u̇, ü of the mode's family
-            if has_speed:  # convective terms: φ q̇ + ṡ φ' q and φ q̈ + 2ṡ φ' q̇ + ṡ² φ'' q
+            if has_speed and motion.shape[0] == 2:  # convective term: φ q̇ + ṡ φ' q
+                for sample in range(n_samples):
+                    phi, s_dot = scratch[number, sample], scratch[speed_row, sample]
+                    x, v = modal[0, mode, sample], modal[1, mode, sample]
+                    slope = k * scratch[cosine, sample]
+                    scratch[u, sample] += phi * x
+                    scratch[u + 1, sample] += phi * v + s_dot * slope * x
+            elif has_speed:  # convective terms: φ q̇ + ṡ φ' q and φ q̈ + 2ṡ φ' q̇ + ṡ² φ'' q
                 for sample in range(n_samples):
                     phi, s_dot = scratch[number, sample], scratch[speed_row, sample]
                     x, v, a = modal[0, mode, sample], modal[1, mode, sample], modal[2, mode, sample]
@@ -695,7 +708,7 @@ def _synthesise_vehicle(
         for sample in range(n_samples):
             s = arc_position[vehicle, sample, axle]
             on_deck = s >= 0.0 and s <= bridge_length
-            for quantity in range(3):
+            for quantity in range(motion.shape[0]):
                 for family in range(3):
                     value = scratch[sums_row + 3 * family + quantity, sample]
                     motion[quantity, vehicle, sample, axle, family] = value if on_deck else 0.0
@@ -706,7 +719,8 @@ def _deck_step(
     state, noise, update_counts, transitions, noise_gains, hermite_basis, mode_constants, mode_indices,
     arc_position, speed, has_speed, bridge_length, motion,
 ):  # pragma: no cover - compiled; its parts are checked against the numpy references
-    """One :meth:`DeckMotionGenerator.step` for all realisations and vehicles into ``motion`` (3, N, n, n_axles, 3).
+    """One :meth:`DeckMotionGenerator.step` for all realisations and vehicles into ``motion`` (Q, N, n, n_axles, 3),
+    Q = 3 (displacement, velocity, acceleration) or 2 (without the acceleration).
 
     R = ``state.shape[0]`` is 1 (shared: one realisation for all vehicles) or N. A realisation is interpolated
     and synthesised only if one of its vehicles has an axle on the deck [0, L_b] during the call; otherwise its
@@ -734,7 +748,7 @@ def _deck_step(
             _synthesise_vehicle(modal, arc_position, speed, has_speed, vehicle, mode_constants, mode_indices,
                                 bridge_length, scratch, motion)
         else:
-            for quantity in range(3):
+            for quantity in range(motion.shape[0]):
                 for sample in range(n_samples):
                     for axle in range(n_axles):
                         for family in range(3):

@@ -122,6 +122,22 @@ def test_convective_velocity_matches_the_derivative_along_the_path():
     assert np.all(np.abs(numerical - reported).max(axis=(0, 1)) < 0.01 * scale)
 
 
+@pytest.mark.parametrize("speed", [None, 25.0])
+def test_displacement_and_velocity_alone_have_the_bits_of_the_full_step(speed):
+    """acceleration=False (the chassis's road input) skips only the acceleration: the rest keeps its bits."""
+    positions = np.stack([np.linspace(s0, s0 + 12.0, 20) for s0 in (-30.0, 1000.0, 4990.0)])[:, :, None]
+    positions = np.concatenate([positions, positions - 6.0], axis=2)  # two axles, the rear one 6 m behind
+    along = None if speed is None else np.full(3, speed)
+    full_generator, lean_generator = (DeckMotionGenerator(BRIDGE, STORM, 3, 0.005, 5) for _ in range(2))
+    for _ in range(3):
+        full = full_generator.step(positions, along_deck_speed=along)
+        lean = lean_generator.step(positions, along_deck_speed=along, acceleration=False)
+        assert lean.acceleration is None
+        np.testing.assert_array_equal(lean.displacement, full.displacement)
+        np.testing.assert_array_equal(lean.velocity, full.velocity)
+        positions = positions + 12.0
+
+
 def test_same_seed_same_motion_independent_vehicles_and_shared_mode():
     positions = np.full((6, 2000, 1), 1300.0)
 
