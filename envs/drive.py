@@ -549,12 +549,13 @@ class DriveSimulation:
         msdv_increment, comfort_increment = self._meter_chain.update(outputs)
         self._last_table = None
 
-        excess = np.maximum(v_x - path.speed_limit, 0.0)
+        speed_excess = np.empty(n)
+        _speed_excess_integral(v_x, path.speed_limit, dt, speed_excess)
         return {
             "msdv_increment": msdv_increment,
             "comfort_increment": comfort_increment,
             "lane": lane,
-            "speed_excess": dt * np.sum(excess * excess, axis=1),
+            "speed_excess": speed_excess,
             "outputs": outputs,
         }
 
@@ -611,8 +612,7 @@ class DriveSimulation:
         loads = relative_wind_loads_from_table(*self._aero_table, yaw_angle, relative_speed,
                                                self.storm.wind.air_density, *vehicle.aero_geometry)
         # the chassis applies still-air drag itself: pass only the wind's load beyond it (protocol.ChassisInputs)
-        drag_area = vehicle.resistance_parameters[0]
-        loads[..., 0] = -loads[..., 0] + drag_area * speed[:, None] ** 2
+        _beyond_still_air_drag(loads, vehicle.resistance_parameters[0], speed)
         return loads
 
     @property
@@ -717,10 +717,9 @@ class DriveSimulation:
         raw[:, column["state_of_charge"]] = self.powertrain_state[:, POWERTRAIN_STATE["soc"]]
         raw[:, column["distance_to_go"]] = self.route.length - frame[:, 0]
         raw[:, column["elapsed_time"]] = self.time
-        np.divide(raw, scales, out=raw)
-        # clip to ±bound (NaN stays NaN, as with np.clip)
-        np.minimum(np.maximum(raw, -OBSERVATION_BOUND, out=raw), OBSERVATION_BOUND, out=raw)
-        return raw.astype(np.float32)
+        observation = np.empty(raw.shape, dtype=np.float32)
+        _scale_and_clip(raw, scales, OBSERVATION_BOUND, observation)
+        return observation
 
     @functools.cached_property
     def _observation_columns(self) -> tuple[dict[str, int | slice], np.ndarray]:
@@ -777,6 +776,39 @@ def termination_reasons(chassis_state, speed_column, finite_terms, frame, wheel_
         reason[i] = code
         any_blowup = any_blowup or blowup
     return any_blowup
+
+
+@numba.njit(cache=True, fastmath=False)
+def _scale_and_clip(raw, scales, bound, out):
+    """out = raw / scales clipped to ±bound, as float32 (N, D); NaN stays NaN, as with np.clip."""
+    for i in range(raw.shape[0]):
+        for j in range(raw.shape[1]):
+            value = raw[i, j] / scales[j]
+            if value > bound:
+                value = bound
+            elif value < -bound:
+                value = -bound
+            out[i, j] = value
+
+
+@numba.njit(cache=True, fastmath=False)
+def _speed_excess_integral(speed, limit, dt, out):
+    """out[i] = Σ_j max(v_ij − v_limit,ij, 0)² Δt [m²/s] over the samples of a step (the speed_excess term)."""
+    for i in range(speed.shape[0]):
+        total = 0.0
+        for j in range(speed.shape[1]):
+            excess = max(speed[i, j] - limit[i, j], 0.0)
+            total = total + excess * excess
+        out[i] = dt * total
+
+
+@numba.njit(cache=True, fastmath=False)
+def _beyond_still_air_drag(loads, drag_area, speed):
+    """Turn the wind's x force (N, k, 6) into its load beyond still-air drag in place: −F_x + ½ρ C_d A v²."""
+    for i in range(loads.shape[0]):
+        drag = drag_area * speed[i] ** 2
+        for j in range(loads.shape[1]):
+            loads[i, j, 0] = -loads[i, j, 0] + drag
 
 
 @numba.njit(cache=True, fastmath=False)

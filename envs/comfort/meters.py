@@ -20,6 +20,7 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import NamedTuple
 
+import numba
 import numpy as np
 from kinetosis.envs.comfort.metrics import AxisFactor, check_integration_time, check_sampling_rate, resolve_preset
 from kinetosis.envs.comfort.weighting import WeightingFilter, design_weighting
@@ -335,9 +336,24 @@ class ComfortMeter:
 
 
 def _k_weighted_total(per_axis: np.ndarray, k_squared: np.ndarray) -> np.ndarray:
-    """Σ_i k_i² x_i over the last axis (ISO 2631-1 eq. 9), summed row by row.
+    """Σ_i k_i² x_i over the last axis (ISO 2631-1 eq. 9), summed row by row in axis order.
 
     Not a matmul: BLAS would treat the leading axes as one batch, and its blocking (so the low bits of each
-    row) can depend on the batch size; an elementwise product summed along each row cannot.
+    row) can depend on the batch size; a compiled loop over each row cannot (and costs less than numpy's
+    reduction over a short last axis).
     """
-    return (per_axis * k_squared).sum(axis=-1)
+    per_axis = np.ascontiguousarray(per_axis, dtype=np.float64)
+    total = np.empty(per_axis.shape[:-1])
+    _weighted_rows(per_axis.reshape(-1, per_axis.shape[-1]), np.asarray(k_squared, dtype=np.float64),
+                   total.reshape(-1))
+    return total
+
+
+@numba.njit(cache=True, fastmath=False)
+def _weighted_rows(rows, weights, out):
+    """out[r] = Σ_i weights[i] rows[r, i], summed from 0 in order i = 0, 1, ..."""
+    for r in range(rows.shape[0]):
+        total = 0.0
+        for i in range(rows.shape[1]):
+            total = total + weights[i] * rows[r, i]
+        out[r] = total

@@ -37,6 +37,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cached_property
 
+import numba
 import numpy as np
 from kinetosis.envs.config import FrozenModel, tagged
 from pydantic import NonNegativeFloat, PositiveFloat
@@ -135,15 +136,15 @@ class Driver:
         return array
 
     def steer(self, e_y, e_psi, speed, preview_curvature) -> np.ndarray:
-        """Road-wheel steer angle (N,) [rad] from the pure-pursuit preview law."""
-        preview_curvature = self._preview(preview_curvature, np.shape(speed)[0], "preview_curvature")
-        lookahead = self.steering_preview
-        # Coulter 1992: κ = 2 y_p / L_p², y_p linearised in e_y, e_ψ (module docstring)
-        # the feed-forward sum row by row, not as a matmul (BLAS's blocking could make a row's bits depend on N)
-        feedforward = (preview_curvature * self.feedforward_weights).sum(axis=1)
-        curvature = feedforward - 2.0 * (e_y + lookahead * e_psi) / lookahead**2
-        steer = (self.params.wheelbase + self.params.understeer_gradient * speed**2) * curvature  # δ = L κ + K_us a_y
-        return np.clip(steer, -self.params.steer_max, self.params.steer_max)
+        """Road-wheel steer angle (N,) [rad] from the pure-pursuit preview law (one compiled pass per vehicle)."""
+        n = np.shape(speed)[0]
+        preview_curvature = self._preview(preview_curvature, n, "preview_curvature")
+        steer = np.empty(n)
+        _pure_pursuit_steer(np.asarray(e_y, dtype=np.float64), np.asarray(e_psi, dtype=np.float64),
+                            np.asarray(speed, dtype=np.float64), preview_curvature, self.feedforward_weights,
+                            self.steering_preview, self.params.wheelbase, self.params.understeer_gradient,
+                            self.params.steer_max, steer)
+        return steer
 
     def target_speed(self, preview_curvature, preview_speed_limit) -> tuple[np.ndarray, np.ndarray]:
         """Target speed at the vehicle (N,) [m/s] and whether it is set by a point ahead (braking towards it)."""
@@ -202,3 +203,22 @@ class Driver:
         target, braking_ahead = self.target_speed(preview_curvature, preview_speed_limit)
         new_state, command = self.acceleration(state, speed, target, braking_ahead, dt)
         return new_state, steer, command
+
+
+@numba.njit(cache=True, fastmath=False)
+def _pure_pursuit_steer(e_y, e_psi, speed, preview_curvature, weights, lookahead, wheelbase, understeer_gradient,
+                        steer_max, out):
+    """:meth:`Driver.steer` per vehicle: the feed-forward sum in preview order, not a matmul (BLAS's blocking
+    could make a vehicle's bits depend on the batch)."""
+    for i in range(out.shape[0]):
+        feedforward = 0.0
+        for j in range(weights.shape[0]):
+            feedforward = feedforward + preview_curvature[i, j] * weights[j]
+        # Coulter 1992: κ = 2 y_p / L_p², y_p linearised in e_y, e_ψ (module docstring)
+        curvature = feedforward - 2.0 * (e_y[i] + lookahead * e_psi[i]) / (lookahead * lookahead)
+        steer = (wheelbase + understeer_gradient * (speed[i] * speed[i])) * curvature  # δ = L κ + K_us a_y
+        if steer > steer_max:  # clipped as np.clip does (a NaN stays NaN)
+            steer = steer_max
+        elif steer < -steer_max:
+            steer = -steer_max
+        out[i] = steer

@@ -146,6 +146,21 @@ def test_feedforward_weights_average_a_constant_curvature_exactly():
             drv.steering_preview / 3 * (1 - (spacing / drv.steering_preview) ** 2), rel=1e-12)
 
 
+def test_steer_is_the_pure_pursuit_law_clipped_and_keeps_nan():
+    drv = driver()
+    rng = np.random.default_rng(6)
+    e_y, e_psi, speed = rng.normal(0, 0.5, 9), rng.normal(0, 0.05, 9), rng.uniform(0, 30, 9)
+    curvature = rng.normal(0, 0.01, (9, POINTS))
+    e_y[0], e_psi[1] = 100.0, np.nan  # a saturated steer and a diverged vehicle
+    lookahead, p = drv.steering_preview, drv.params
+    # δ = (L + K_us v²) (Σ_j w_j κ_j − 2 (e_y + L_p e_ψ) / L_p²), clipped to ±δ_max (Coulter 1992 linearised)
+    law = (p.wheelbase + p.understeer_gradient * speed**2) * (
+        np.einsum("ij,j->i", curvature, drv.feedforward_weights) - 2 * (e_y + lookahead * e_psi) / lookahead**2)
+    steer = drv.steer(e_y, e_psi, speed, curvature)
+    np.testing.assert_allclose(steer, np.clip(law, -p.steer_max, p.steer_max), rtol=1e-12, atol=1e-15)
+    assert steer[0] == -p.steer_max and np.isnan(steer[1])
+
+
 def test_masked_reset_and_errors():
     drv = driver()
     state = np.array([[1.0, 0.5], [2.0, -0.5]])
