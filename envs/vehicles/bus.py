@@ -44,7 +44,13 @@ from ..config import FrozenModel, load_yaml, resolve_config, tagged
 from .discretise import discretise_ramp
 from .multibody import Body, Element, LinearSystem, assemble
 from .protocol import ChassisInputs, ChassisOutputs
-from .tyres import _brush_lateral_force_unchecked, brush_lateral_force_scalar, brush_lateral_force_select
+from .tyres import (
+    SLIP_TANGENT_RANGE,
+    _brush_lateral_force_unchecked,
+    brush_lateral_force_select,
+    slip_tangent,
+    slip_tangent_small,
+)
 
 WHEEL_NAMES = ("front_left", "front_right", "rear_left", "rear_right")
 
@@ -554,10 +560,11 @@ def _held_forces(u, speed, lateral, yaw_rate, steer, cos_d, sin_d, sin_grade, fx
     relative_vy = lateral - ground_vy
     slips[0] = steer - (relative_vy + s[_LF] * yaw_rate) / slip_speed
     slips[1] = -(relative_vy - s[_LR] * yaw_rate) / slip_speed
-    fy_front = (brush_lateral_force_scalar(slips[0], loads[0], s[_S_CORNERING], s[_FRICTION])
-                + brush_lateral_force_scalar(slips[0], loads[1], s[_S_CORNERING + 1], s[_FRICTION]))
-    fy_rear = (brush_lateral_force_scalar(slips[1], loads[2], s[_S_CORNERING + 2], s[_FRICTION])
-               + brush_lateral_force_scalar(slips[1], loads[3], s[_S_CORNERING + 3], s[_FRICTION]))
+    tan_front, tan_rear = slip_tangent(slips[0]), slip_tangent(slips[1])  # as the lane blocks (the same bits)
+    fy_front = (brush_lateral_force_select(tan_front, loads[0], s[_S_CORNERING], s[_FRICTION])
+                + brush_lateral_force_select(tan_front, loads[1], s[_S_CORNERING + 1], s[_FRICTION]))
+    fy_rear = (brush_lateral_force_select(tan_rear, loads[2], s[_S_CORNERING + 2], s[_FRICTION])
+               + brush_lateral_force_select(tan_rear, loads[3], s[_S_CORNERING + 3], s[_FRICTION]))
     drag = s[_DRAG] * speed * abs(speed)
     rolling = s[_ROLLING] * s[_MASS] * s[_GRAVITY] if speed > 0.0 else 0.0
     aero_x = wind[0] - drag
@@ -698,9 +705,13 @@ def _held_forces_lanes(u, motion, steering, wind, matrices, s, loads, slips, tan
         relative_vy = motion[1, lane] - steering[_GROUND_VY, lane]
         slips[0, lane] = steering[_STEER, lane] - (relative_vy + lf * motion[2, lane]) / slip_speed
         slips[1, lane] = -(relative_vy - lr * motion[2, lane]) / slip_speed
-    for lane in range(lanes):  # libm calls: a loop of their own, so that the loops around them vectorise
-        tangents[0, lane] = np.tan(slips[0, lane])
-        tangents[1, lane] = np.tan(slips[1, lane])
+    for lane in range(lanes):  # call-free tan α (vectorises), then libm for the rare |α| > π/4: slip_tangent
+        tangents[0, lane] = slip_tangent_small(slips[0, lane])
+        tangents[1, lane] = slip_tangent_small(slips[1, lane])
+    for lane in range(lanes):
+        for axle in range(2):
+            if not abs(slips[axle, lane]) <= SLIP_TANGENT_RANGE:
+                tangents[axle, lane] = np.tan(slips[axle, lane])
     friction, mass, rolling_force = s[_FRICTION], s[_MASS], s[_ROLLING] * s[_MASS] * s[_GRAVITY]
     for lane in range(lanes):
         tan_front, tan_rear = tangents[0, lane], tangents[1, lane]
