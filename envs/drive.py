@@ -489,7 +489,7 @@ class DriveSimulation:
         s = self.frame[:, 0]
         cached_s, sample = self._preview_cache
         if cached_s is None or not np.array_equal(cached_s, s):
-            sample = self.route.query(s[:, None] + self._preview_offsets)
+            sample = self.route.query(s[:, None] + self._preview_offsets, plan_position=False)
             self._preview_cache = (s.copy(), sample)
         return sample
 
@@ -517,7 +517,7 @@ class DriveSimulation:
         ground_vy = self._add_deck_inputs(axle_s, speed, road_z, road_zdot) if self.deck is not None else self._no_sway
         aero = self._still_air
         wind_speed = wind_angle = self._no_sway[:, 0]
-        path = self.route.query(s_path)
+        path = self.route.query(s_path, plan_position=False)
         if self.wind is not None:
             heading = path.heading + self.frame[:, 2:3]
             sample = self.wind.sample(heading, speed, k, lateral_velocity=state[:, self.speed_column + 1:

@@ -342,11 +342,13 @@ class Route:
         """Route length along the centre line [m]."""
         return float(self.segment_start[-1])
 
-    def query(self, s: np.ndarray | float) -> RouteSample:
+    def query(self, s: np.ndarray | float, plan_position: bool = True) -> RouteSample:
         """Route state at arc lengths ``s`` [m] of any shape (clamped to [0, length]).
 
         Every output is elementwise in ``s``: a vehicle's values do not depend on the batch size. One compiled
-        pass over the positions (:func:`_query_kernel`); :meth:`query_numpy` is its reference.
+        pass over the positions (:func:`_query_kernel`); :meth:`query_numpy` is its reference. With
+        ``plan_position=False`` the plan position and the stop search are skipped (``x``, ``y`` and
+        ``distance_to_stop`` are NaN; every other field is the same): what a simulation step reads.
         """
         s = np.asarray(s, dtype=float)
         shape = s.shape
@@ -356,7 +358,7 @@ class Route:
         _query_kernel(s.reshape(-1), self.segment_start, self._kappa_start, self._kappa_rate, self._heading_start,
                       self._grid_s, self._grid_x, self._grid_y, self._grid_cos, self._grid_sin, self.segment_grade,
                       self.segment_speed_limit, self.segment_surface_index, self._segment_bridge_index,
-                      self._span_start, self.stop_positions, reals.reshape(_REAL_FIELDS, -1),
+                      self._span_start, self.stop_positions, plan_position, reals.reshape(_REAL_FIELDS, -1),
                       integers.reshape(2, -1), on_bridge.reshape(-1))
         return RouteSample(
             s=reals[0], x=reals[1], y=reals[2], heading=reals[3], curvature=reals[4], grade=reals[5],
@@ -466,12 +468,12 @@ def _count_below(table, value):
 @numba.njit(cache=True, fastmath=False)
 def _query_kernel(s, segment_start, kappa_start, kappa_rate, heading_start, grid_s, grid_x, grid_y, grid_cos,
                   grid_sin, segment_grade, segment_speed_limit, segment_surface_index, segment_bridge_index,
-                  span_start, stop_positions, reals, integers, on_bridge):
+                  span_start, stop_positions, plan_position, reals, integers, on_bridge):
     """:meth:`Route.query_numpy` per position, the same operations in the same order (the same bits).
 
     ``reals`` (9, P) receives s clamped, x, y, heading, curvature, grade, speed limit, bridge position and
     distance to stop; ``integers`` (2, P) the surface index and the bridge index; ``on_bridge`` (P,) whether
-    the position is on a span.
+    the position is on a span. Without ``plan_position``, x, y and the distance to stop are NaN (not computed).
     """
     length = segment_start[segment_start.shape[0] - 1]
     last_segment = segment_grade.shape[0] - 1
@@ -490,24 +492,26 @@ def _query_kernel(s, segment_start, kappa_start, kappa_rate, heading_start, grid
         heading = heading_start[segment] + kappa_start[segment] * u + 0.5 * kappa_rate[segment] * (u * u)
         curvature = kappa_start[segment] + kappa_rate[segment] * u
 
-        cell_count = _count_at_most(grid_s, position, cell_count)
-        cell = min(max(cell_count - 1, 0), last_cell)
-        h = grid_s[cell + 1] - grid_s[cell]
-        t = (position - grid_s[cell]) / h
-        # cubic Hermite basis with the exact unit tangents at the cell ends
-        one_minus_t = 1 - t
-        h00 = (1 + 2 * t) * (one_minus_t * one_minus_t)
-        h10 = t * (one_minus_t * one_minus_t)
-        h01 = (t * t) * (3 - 2 * t)
-        h11 = (t * t) * (t - 1)
-        x = (h00 * grid_x[cell] + h01 * grid_x[cell + 1]
-             + h * (h10 * grid_cos[cell] + h11 * grid_cos[cell + 1]))
-        y = (h00 * grid_y[cell] + h01 * grid_y[cell + 1]
-             + h * (h10 * grid_sin[cell] + h11 * grid_sin[cell + 1]))
+        x = y = next_stop = np.nan
+        if plan_position:
+            cell_count = _count_at_most(grid_s, position, cell_count)
+            cell = min(max(cell_count - 1, 0), last_cell)
+            h = grid_s[cell + 1] - grid_s[cell]
+            t = (position - grid_s[cell]) / h
+            # cubic Hermite basis with the exact unit tangents at the cell ends
+            one_minus_t = 1 - t
+            h00 = (1 + 2 * t) * (one_minus_t * one_minus_t)
+            h10 = t * (one_minus_t * one_minus_t)
+            h01 = (t * t) * (3 - 2 * t)
+            h11 = (t * t) * (t - 1)
+            x = (h00 * grid_x[cell] + h01 * grid_x[cell + 1]
+                 + h * (h10 * grid_cos[cell] + h11 * grid_cos[cell + 1]))
+            y = (h00 * grid_y[cell] + h01 * grid_y[cell + 1]
+                 + h * (h10 * grid_sin[cell] + h11 * grid_sin[cell + 1]))
+            stop = _count_below(stop_positions, position)
+            next_stop = stop_positions[stop] if stop < stop_positions.shape[0] else np.inf
 
         bridge_index = segment_bridge_index[segment]
-        stop = _count_below(stop_positions, position)
-        next_stop = stop_positions[stop] if stop < stop_positions.shape[0] else np.inf
         reals[0, p] = position
         reals[1, p] = x
         reals[2, p] = y

@@ -8,7 +8,7 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from kinetosis.envs.config import ConfigError
-from kinetosis.envs.world.route import Route, RouteConfig, load_route, shipped_route_names
+from kinetosis.envs.world.route import Route, RouteConfig, RouteSample, load_route, shipped_route_names
 from scipy.special import fresnel
 
 SHIPPED = ("bjornafjorden", "salter_provocation", "urban_loop", "slalom_900s",
@@ -204,3 +204,14 @@ def test_laps_need_a_closed_loop(tmp_path):
 def test_unknown_route_name_lists_the_shipped_ones():
     with pytest.raises(ConfigError, match="shipped: .*bjornafjorden"):
         load_route("no_such_route")
+
+
+def test_query_without_plan_position_keeps_every_other_field():
+    route = load_route("bjornafjorden")
+    s = np.random.default_rng(2).uniform(-10.0, route.length + 10.0, (7, 33))
+    full, lean = route.query(s), route.query(s, plan_position=False)
+    for name in ("x", "y", "distance_to_stop"):
+        assert np.isnan(getattr(lean, name)).all(), name
+    for name in RouteSample.__dataclass_fields__:
+        if name not in ("x", "y", "distance_to_stop"):
+            np.testing.assert_array_equal(getattr(lean, name), getattr(full, name), err_msg=name)
