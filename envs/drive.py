@@ -469,7 +469,7 @@ class DriveSimulation:
             action[:, 2] = 1.0
         return action
 
-    @property
+    @functools.cached_property
     def speed_column(self) -> int:
         """Column of v_x in the chassis state (v_y and the yaw rate follow it)."""
         return self.vehicle.state_names.index("v_x")
