@@ -101,7 +101,9 @@ def load_aero(name_or_path: str | os.PathLike) -> AeroCoefficients:
 def interpolate_coefficients(coefficients: AeroCoefficients, yaw_angle: np.ndarray) -> np.ndarray:
     """C_d, C_s, C_l, C_R, C_P, C_Y at yaw angles β_w (rad, any real), linear in the table, shape (*β.shape, 6)."""
     yaw_deg = np.rad2deg(np.asarray(yaw_angle, dtype=float))
-    wrapped = 180.0 - np.mod(180.0 - yaw_deg, 360.0)  # (−180, 180]
+    turned = 180.0 - yaw_deg
+    # wrapped to [−180, 180] by floor (as the compiled pass, which thus needs no libm fmod call)
+    wrapped = 180.0 - (turned - 360.0 * np.floor(turned / 360.0))
     magnitude = np.abs(wrapped)
     from_behind = magnitude > 90.0
     folded = np.where(from_behind, 180.0 - magnitude, magnitude)
@@ -228,14 +230,8 @@ def _loads_kernel(grid, table, yaw_angle, relative_speed, air_density, frontal_a
     c = np.empty(6)
     for p in range(yaw_angle.shape[0]):
         yaw_deg = np.rad2deg(yaw_angle[p])
-        # np.mod(180 − β, 360): fmod, moved to the divisor's sign, as numpy's npy_divmod
-        remainder = np.fmod(180.0 - yaw_deg, 360.0)
-        if remainder != 0.0:
-            if remainder < 0.0:
-                remainder += 360.0
-        else:
-            remainder = 0.0
-        wrapped = 180.0 - remainder  # (−180, 180]
+        turned = 180.0 - yaw_deg
+        wrapped = 180.0 - (turned - 360.0 * np.floor(turned / 360.0))  # [−180, 180], as interpolate_coefficients
         magnitude = abs(wrapped)
         from_behind = magnitude > 90.0
         folded = 180.0 - magnitude if from_behind else magnitude
