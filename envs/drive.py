@@ -422,7 +422,7 @@ class DriveSimulation:
         terms = dict(zip(REWARD_TERMS, table, strict=True))  # row views
         terms["progress"][:] = (frame[:, 0] - s_before) / 1000.0
         terms["time"][:] = config.policy_dt
-        terms["msdv"][:] = aggregate_occupants(result["msdv_increment"].sum(axis=-1), rule)
+        terms["msdv"][:] = aggregate_occupants(_sum_last_axis(result["msdv_increment"]), rule)
         terms["comfort"][:] = aggregate_occupants(result["comfort_increment"], rule)
         terms["lane"][:] = result["lane"]
         terms["energy"][:] = (self.net_energy() - energy_before) / 1e6
@@ -509,7 +509,8 @@ class DriveSimulation:
 
         # ---- predicted path over the substeps
         s_path = self.frame[:, :1] + speed[:, None] * self._substep_times  # (N, k)
-        axle_s = s_path[:, :, None] + vehicle.axle_x  # (N, k, n_axles)
+        axle_s = np.empty((n, k, vehicle.n_axles))  # (N, k, n_axles)
+        _axle_positions(s_path, vehicle.axle_x, axle_s)
         elevation = self.road.elevation(axle_s)
         wheels = self._wheel_inputs(elevation, speed)
         road_z, road_zdot = wheels
@@ -570,13 +571,11 @@ class DriveSimulation:
         """Vertical load on the driven axles [N], (N,): the last sample's wheel loads (static before the first)."""
         static, driven = self._static_loads_and_driven_axles
         outputs = self.last_outputs
-        if outputs is None:
-            loads = static
-        else:  # a vehicle restarted after a blow-up has no finite last loads: take the static ones
-            loads = outputs.wheel_loads[:, -1]
-            loads = np.where(np.isfinite(loads), loads, static)
-        per_axle = loads.reshape(self.n, self.vehicle.n_axles, -1).sum(axis=2)
-        return (per_axle * driven).sum(axis=1)
+        # a vehicle restarted after a blow-up has no finite last loads: it takes the static ones
+        last = static if outputs is None else outputs.wheel_loads[:, -1]
+        load = np.empty(self.n)
+        _driven_load(last, static, driven, load)
+        return load
 
     @functools.cached_property
     def _static_loads_and_driven_axles(self) -> tuple[np.ndarray, np.ndarray]:
@@ -712,8 +711,8 @@ class DriveSimulation:
         raw[:, column["wind_speed"]] = wind_speed
         raw[:, column["wind_direction"].start] = np.sin(wind_angle)  # sin, then cos, of the angle to the heading
         raw[:, column["wind_direction"].start + 1] = np.cos(wind_angle)
-        raw[:, column["msdv"]] = np.sqrt(self.msdv_meter.msdv_squared.sum(axis=-1).max(axis=-1))  # worst occupant
-        raw[:, column["comfort_rms"]] = np.sqrt(self.comfort_meter.total_mean_square.max(axis=-1))
+        raw[:, column["msdv"]] = np.sqrt(aggregate_occupants(_sum_last_axis(self.msdv_meter.msdv_squared), "worst"))
+        raw[:, column["comfort_rms"]] = np.sqrt(aggregate_occupants(self.comfort_meter.total_mean_square, "worst"))
         raw[:, column["state_of_charge"]] = self.powertrain_state[:, POWERTRAIN_STATE["soc"]]
         raw[:, column["distance_to_go"]] = self.route.length - frame[:, 0]
         raw[:, column["elapsed_time"]] = self.time
@@ -776,6 +775,47 @@ def termination_reasons(chassis_state, speed_column, finite_terms, frame, wheel_
         reason[i] = code
         any_blowup = any_blowup or blowup
     return any_blowup
+
+
+@numba.njit(cache=True, fastmath=False)
+def _driven_load(last_loads, static_loads, driven, out):
+    """out[i] = Σ over driven axles of the axle's wheel loads [N]; a non-finite load counts as its static value."""
+    wheels_per_axle = last_loads.shape[1] // driven.shape[0]
+    for i in range(last_loads.shape[0]):
+        total = 0.0
+        for axle in range(driven.shape[0]):
+            axle_load = 0.0
+            for wheel in range(axle * wheels_per_axle, (axle + 1) * wheels_per_axle):
+                value = last_loads[i, wheel]
+                axle_load = axle_load + (value if np.isfinite(value) else static_loads[i, wheel])
+            total = total + (axle_load if driven[axle] else 0.0)
+        out[i] = total
+
+
+@numba.njit(cache=True, fastmath=False)
+def _axle_positions(path, axle_x, out):
+    """Arc length of every axle (N, k, n_axles) [m]: the path's s plus the axle's offset from the CoG."""
+    for i in range(path.shape[0]):
+        for j in range(path.shape[1]):
+            for axle in range(axle_x.shape[0]):
+                out[i, j, axle] = path[i, j] + axle_x[axle]
+
+
+def _sum_last_axis(values: np.ndarray) -> np.ndarray:
+    """Σ over the last axis in order (numpy's reduction over a short last axis costs a call per row)."""
+    values = np.ascontiguousarray(values, dtype=np.float64)
+    out = np.empty(values.shape[:-1])
+    _row_sums(values.reshape(-1, values.shape[-1]), out.reshape(-1))
+    return out
+
+
+@numba.njit(cache=True, fastmath=False)
+def _row_sums(rows, out):
+    for r in range(rows.shape[0]):
+        total = 0.0
+        for c in range(rows.shape[1]):
+            total = total + rows[r, c]
+        out[r] = total
 
 
 @numba.njit(cache=True, fastmath=False)

@@ -94,14 +94,40 @@ class RewardWeights(FrozenModel):
 
 
 def aggregate_occupants(per_occupant: np.ndarray, rule: OccupantRule) -> np.ndarray:
-    """Reduce an ``(N, M)`` per-occupant term over its occupants by ``rule`` (worst, mean or sum)."""
-    if rule == "worst":
-        return per_occupant.max(axis=-1)
-    if rule == "mean":
-        return per_occupant.mean(axis=-1)
-    if rule == "sum":
-        return per_occupant.sum(axis=-1)
-    raise ValueError(f"occupant_rule must be one of worst, mean, sum; got {rule!r}")
+    """Reduce an ``(N, M)`` per-occupant term over its occupants by ``rule`` (worst, mean or sum).
+
+    One compiled pass over the rows, occupants in order (numpy's reduction over the short occupant axis costs a
+    call per vehicle); worst propagates NaN as ``max`` does.
+    """
+    if rule not in _RULES:
+        raise ValueError(f"occupant_rule must be one of worst, mean, sum; got {rule!r}")
+    values = np.ascontiguousarray(per_occupant, dtype=np.float64)
+    out = np.empty(values.shape[:-1])
+    _aggregate_rows(values.reshape(-1, values.shape[-1]), _RULES.index(rule), out.reshape(-1))
+    return out
+
+
+_RULES = ("worst", "mean", "sum")
+
+
+@numba.njit(cache=True, fastmath=False)
+def _aggregate_rows(rows, rule, out):
+    """Each row's max (rule 0, NaN if any is NaN), mean (1) or sum (2), summed in column order."""
+    for r in range(rows.shape[0]):
+        if rule == 0:
+            worst = rows[r, 0]
+            for c in range(1, rows.shape[1]):
+                value = rows[r, c]
+                if value > worst or value != value:
+                    worst = value
+                if worst != worst:
+                    break
+            out[r] = worst
+        else:
+            total = 0.0
+            for c in range(rows.shape[1]):
+                total = total + rows[r, c]
+            out[r] = total / rows.shape[1] if rule == 1 else total
 
 
 def compute_reward(terms: Mapping[str, np.ndarray], weights: RewardWeights) -> tuple[np.ndarray, dict[str, np.ndarray]]:

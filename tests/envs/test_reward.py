@@ -65,3 +65,9 @@ def test_default_cost_weights_are_negative_and_progress_positive():
     sickness_terms = ("svc_msi", "salter_misc")  # off by default: their meters are off
     assert all(getattr(weights, name) < 0 for name in REWARD_TERMS if name not in ("progress", *sickness_terms))
     assert all(getattr(weights, name) == 0.0 for name in sickness_terms)
+
+
+def test_worst_occupant_propagates_nan_like_max():
+    per_occupant = np.array([[0.1, np.nan, 0.2], [np.nan, 1.0, 2.0], [3.0, 1.0, 2.0]])
+    np.testing.assert_array_equal(aggregate_occupants(per_occupant, "worst"), np.max(per_occupant, axis=1))
+    np.testing.assert_array_equal(aggregate_occupants(per_occupant, "sum"), np.sum(per_occupant, axis=1))
