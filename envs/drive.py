@@ -422,7 +422,7 @@ class DriveSimulation:
         terms = dict(zip(REWARD_TERMS, table, strict=True))  # row views
         terms["progress"][:] = (frame[:, 0] - s_before) / 1000.0
         terms["time"][:] = config.policy_dt
-        terms["msdv"][:] = aggregate_occupants(_sum_last_axis(result["msdv_increment"]), rule)
+        terms["msdv"][:] = aggregate_occupants(sum_last_axis(result["msdv_increment"]), rule)
         terms["comfort"][:] = aggregate_occupants(result["comfort_increment"], rule)
         terms["lane"][:] = result["lane"]
         terms["energy"][:] = (self.net_energy() - energy_before) / 1e6
@@ -646,7 +646,8 @@ class DriveSimulation:
         """
         config = self.config.termination
         outputs = result["outputs"]
-        finite_terms = np.isfinite(term_table).all(axis=0)
+        finite_terms = np.empty(self.n, dtype=np.bool_)
+        _finite_columns(term_table, finite_terms)
         reason = np.empty(self.n, dtype=np.int64)
         any_blowup = termination_reasons(self.chassis_state, self.speed_column, finite_terms, self.frame,
                                          outputs.wheel_loads, outputs.roll, self.route.length - 1e-6,
@@ -711,7 +712,7 @@ class DriveSimulation:
         raw[:, column["wind_speed"]] = wind_speed
         raw[:, column["wind_direction"].start] = np.sin(wind_angle)  # sin, then cos, of the angle to the heading
         raw[:, column["wind_direction"].start + 1] = np.cos(wind_angle)
-        raw[:, column["msdv"]] = np.sqrt(aggregate_occupants(_sum_last_axis(self.msdv_meter.msdv_squared), "worst"))
+        raw[:, column["msdv"]] = np.sqrt(aggregate_occupants(sum_last_axis(self.msdv_meter.msdv_squared), "worst"))
         raw[:, column["comfort_rms"]] = np.sqrt(aggregate_occupants(self.comfort_meter.total_mean_square, "worst"))
         raw[:, column["state_of_charge"]] = self.powertrain_state[:, POWERTRAIN_STATE["soc"]]
         raw[:, column["distance_to_go"]] = self.route.length - frame[:, 0]
@@ -801,12 +802,22 @@ def _axle_positions(path, axle_x, out):
                 out[i, j, axle] = path[i, j] + axle_x[axle]
 
 
-def _sum_last_axis(values: np.ndarray) -> np.ndarray:
+def sum_last_axis(values: np.ndarray) -> np.ndarray:
     """Σ over the last axis in order (numpy's reduction over a short last axis costs a call per row)."""
     values = np.ascontiguousarray(values, dtype=np.float64)
     out = np.empty(values.shape[:-1])
     _row_sums(values.reshape(-1, values.shape[-1]), out.reshape(-1))
     return out
+
+
+@numba.njit(cache=True, fastmath=False)
+def _finite_columns(table, out):
+    """out[i] = every entry of column i of ``table`` (T, N) is finite."""
+    for i in range(table.shape[1]):
+        finite = True
+        for row in range(table.shape[0]):
+            finite = finite and np.isfinite(table[row, i])
+        out[i] = finite
 
 
 @numba.njit(cache=True, fastmath=False)

@@ -27,6 +27,7 @@ from kinetosis.envs.drive import (
     DriveSimulation,
     ScenarioConfig,
     load_scenario,
+    sum_last_axis,
 )
 from kinetosis.envs.vehicles.powertrain import STATE_INDEX as POWERTRAIN_STATE
 
@@ -78,7 +79,7 @@ def batch_info(simulation: DriveSimulation, reason: np.ndarray | None, terms: di
         "position": simulation.frame[:, 0].copy(),
         "speed": simulation.chassis_state[:, simulation.speed_column].copy(),
         "lateral_offset": simulation.frame[:, 1].copy(),
-        "msdv": np.sqrt(simulation.msdv_meter.msdv_squared.sum(axis=-1)),
+        "msdv": np.sqrt(sum_last_axis(simulation.msdv_meter.msdv_squared)),
         "comfort_rms": np.sqrt(simulation.comfort_meter.total_mean_square),
         "energy": {
             "traction": pt[:, POWERTRAIN_STATE["traction_energy"]].copy(),
