@@ -121,14 +121,21 @@ def _median_seconds(call, repeats: int, number: int) -> float:
     return statistics.median(times)
 
 
-def _meter_stage(env_id: str, n_envs: int, repeats: int) -> tuple[float, float, float]:
-    """Median µs per policy step of the compiled meter chain, of the numpy reference path, and of the whole step."""
+def _warm_simulation(env_id: str, n_envs: int) -> tuple[DriveSimulation, np.ndarray]:
+    """The env's scenario as a simulation of ``n_envs`` vehicles after five zero-action steps, and that action."""
     config = gym.make(env_id).unwrapped.simulation.config
     simulation = DriveSimulation(config, n_envs)
     simulation.reset(np.ones(n_envs, dtype=bool), np.random.SeedSequence(0).spawn(n_envs))
     action = np.zeros((n_envs, len(ACTION_NAMES[config.action_mode])))
     for _ in range(5):
         simulation.step(action)
+    return simulation, action
+
+
+def _meter_stage(env_id: str, n_envs: int, repeats: int) -> tuple[float, float, float]:
+    """Median µs per policy step of the compiled meter chain, of the numpy reference path, and of the whole step."""
+    simulation, action = _warm_simulation(env_id, n_envs)
+    config = simulation.config
     outputs = simulation.last_outputs
     shape = simulation.msdv_meter.shape
     msdv_meter = MSDVMeter(simulation.fs, shape)
@@ -149,12 +156,7 @@ def _meter_stage(env_id: str, n_envs: int, repeats: int) -> tuple[float, float, 
 
 def _query_stages(env_id: str, n_envs: int, repeats: int) -> list[tuple[str, float, float]]:
     """(stage, compiled µs, numpy µs) per call of each excitation query, on a live simulation's positions."""
-    config = gym.make(env_id).unwrapped.simulation.config
-    simulation = DriveSimulation(config, n_envs)
-    simulation.reset(np.ones(n_envs, dtype=bool), np.random.SeedSequence(0).spawn(n_envs))
-    action = np.zeros((n_envs, len(ACTION_NAMES[config.action_mode])))
-    for _ in range(5):
-        simulation.step(action)
+    simulation, _ = _warm_simulation(env_id, n_envs)
     route, road, vehicle = simulation.route, simulation.road, simulation.vehicle
     speed = simulation.chassis_state[:, simulation.speed_column]
     preview = simulation.frame[:, :1] + simulation._preview_offsets
