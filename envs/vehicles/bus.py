@@ -189,7 +189,6 @@ def ride_model(params: BusParameters) -> tuple[LinearSystem, dict[str, dict[str,
 (_LF, _LR, _MASS, _SPRUNG, _YAW_INERTIA, _ROLL_DEPTH, _PITCH_DEPTH, _HRC_F, _HRC_R, _DRAG, _ROLLING, _GRAVITY,
  _FRICTION, _MIN_SLIP_SPEED, _N_SCALARS) = range(15)
 _N_Q = 11
-_INPUT_ORDER = ("steer", "axle_force_x", "road_z", "road_zdot", "ground_vy", "aero", "grade")
 _ROLL, _PITCH, _FRONT_ROLL, _REAR_ROLL = 1, 2, 4, 6
 _N_X = 2 * _N_Q
 _N_STATES = _N_X + 3  # x, then v_x, v_y, ω_z
@@ -371,15 +370,7 @@ class Bus:
 
     def _check(self, state: np.ndarray, inputs: ChassisInputs, dt: float, sequence: bool) -> tuple[int, ...]:
         """Leading shape (N,) or (N, n) of the inputs; raises naming the field whose shape is wrong."""
-        try:  # attribute lookups: a fifth of the cost of np.shape, which matters for single-bus calls
-            shapes = (inputs.steer.shape, inputs.axle_force_x.shape, inputs.road_z.shape, inputs.road_zdot.shape,
-                      inputs.ground_vy.shape, inputs.aero.shape, inputs.grade.shape)
-        except AttributeError:  # array-likes without a shape (nested lists)
-            shapes = tuple(np.shape(getattr(inputs, name)) for name in _INPUT_ORDER)
-        lead = shapes[0]
-        if shapes != (lead, lead + (2,), lead + (4,), lead + (4,), lead, lead + (6,), lead) or len(lead) != (
-                2 if sequence else 1):
-            lead = inputs.check(self.n_axles, self.n_wheels, sequence=sequence)  # raises, naming the field
+        lead = inputs.check(self.n_axles, self.n_wheels, sequence=sequence)  # raises, naming the field
         state_shape = state.shape if isinstance(state, np.ndarray) else np.shape(state)
         if state_shape != (lead[0], _N_STATES):
             raise ValueError(f"state: shape {np.shape(state)}, expected ({lead[0]}, {self.n_states}) "

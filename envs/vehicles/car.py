@@ -350,15 +350,7 @@ class CarModel:
         return state
 
     def _check(self, state: np.ndarray, inputs: ChassisInputs, sequence: bool) -> tuple[int, ...]:
-        try:  # attribute lookups: a fifth of the cost of np.shape, which matters for single-car calls
-            shapes = (inputs.steer.shape, inputs.axle_force_x.shape, inputs.road_z.shape, inputs.road_zdot.shape,
-                      inputs.ground_vy.shape, inputs.aero.shape, inputs.grade.shape)
-        except AttributeError:  # array-likes without a shape (nested lists)
-            shapes = tuple(np.shape(getattr(inputs, name)) for name in _INPUT_FIELDS)
-        lead = shapes[0]
-        expected = (lead, lead + (2,), lead + (4,), lead + (4,), lead, lead + (6,), lead)
-        if shapes != expected or len(lead) != (2 if sequence else 1):
-            lead = inputs.check(self.n_axles, self.n_wheels, sequence=sequence)  # raises, naming the field
+        lead = inputs.check(self.n_axles, self.n_wheels, sequence=sequence)  # raises, naming the field
         if np.shape(state) != (lead[0], N_STATES):
             raise ValueError(f"state: shape {np.shape(state)}, expected ({lead[0]}, {N_STATES}) for {lead[0]} vehicles")
         return lead

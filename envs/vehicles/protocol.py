@@ -88,8 +88,17 @@ class ChassisInputs:
         ValueError
             Naming the field, its shape and the expected one.
         """
-        sizes = {"n_axles": n_axles, "n_wheels": n_wheels}
         n_lead = 2 if sequence else 1
+        try:  # the common case in a few attribute lookups: a fifth of the cost of np.shape, felt by single envs
+            shapes = (self.steer.shape, self.axle_force_x.shape, self.road_z.shape, self.road_zdot.shape,
+                      self.ground_vy.shape, self.aero.shape, self.grade.shape)
+            lead = shapes[0]
+            if len(lead) == n_lead and shapes == (lead, lead + (n_axles,), lead + (n_wheels,), lead + (n_wheels,),
+                                                  lead, lead + (6,), lead):
+                return lead
+        except AttributeError:  # array-likes without a shape (nested lists): the general check below
+            pass
+        sizes = {"n_axles": n_axles, "n_wheels": n_wheels}
         lead = np.shape(self.steer)[:n_lead]
         for name, trailing in _INPUT_TRAILING_SHAPES.items():
             expected = lead + tuple(sizes.get(dim, dim) for dim in trailing)

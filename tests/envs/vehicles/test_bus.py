@@ -291,15 +291,7 @@ def test_full_model_matches_solve_ivp_in_steady_cornering_on_a_road(bus):
 def test_compiled_path_equals_numpy_path(bus):
     rng = np.random.default_rng(2)
     n, steps = 5, 30
-    nodes, slopes = random_road(rng, steps, n)
-    inputs = ChassisInputs(
-        steer=rng.normal(scale=0.05, size=(n, steps)),
-        axle_force_x=rng.normal(scale=2e4, size=(n, steps, 2)),
-        road_z=nodes[:, :-1], road_zdot=slopes,
-        ground_vy=rng.normal(scale=0.2, size=(n, steps)),
-        aero=rng.normal(scale=[500, 2e3, 1e3, 3e3, 2e3, 2e3], size=(n, steps, 6)),
-        grade=rng.normal(scale=0.03, size=(n, steps)),
-    )
+    inputs = random_inputs(rng, n, steps)
     state = bus.initial_state(n, rng.uniform(0, 30, size=n))
     compiled_state, compiled = bus.substeps(state, inputs, DT, steps)
     numpy_state, reference = bus.reference_substeps(state, inputs, DT, steps)
