@@ -408,10 +408,8 @@ class Powertrain:
         than the kernel for one vehicle.
         """
         n = state.shape[0]
-        regen = self.params.regen
         if regen_share is None:
-            regen_share = np.full(n, regen.fixed_ratio if regen is not None and regen.blending == "fixed_ratio"
-                                  else 1.0)
+            regen_share = self._uncommanded_share(n)
         adhesion = np.full(n, self.params.drive.adhesion_coefficient)
         kernel = _substep_fused if self.fused else _substep_kernel
         new_state, drive_force, regen_force, friction_force, _, _ = kernel(
@@ -445,6 +443,11 @@ class Powertrain:
             self.params.brakes.decel_max * self.mass,
         )
 
+    def _uncommanded_share(self, n: int) -> np.ndarray:
+        """(n,) regen share without a command: the fixed ratio under ``fixed_ratio`` blending, else 1."""
+        regen = self.params.regen
+        return np.full(n, regen.fixed_ratio if regen is not None and regen.blending == "fixed_ratio" else 1.0)
+
     def _regen_share(self, regen_share, n: int) -> np.ndarray:
         regen = self.params.regen
         if regen is None or regen.blending != "commanded":
@@ -452,7 +455,7 @@ class Powertrain:
                 blending = "no regen" if regen is None else f"blending {regen.blending!r}"
                 raise ValueError(f"regen_share is only taken under 'commanded' blending; {self.params.name} has "
                                  f"{blending}")
-            return np.full(n, regen.fixed_ratio if regen is not None and regen.blending == "fixed_ratio" else 1.0)
+            return self._uncommanded_share(n)
         if regen_share is None:
             raise ValueError(f"{self.params.name} uses 'commanded' regen blending: pass regen_share (N,) in [0, 1]")
         share = _as_vector(regen_share, n, "regen_share")
