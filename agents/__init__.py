@@ -3,6 +3,7 @@
 from kinetosis.agents.controllers import (
     BASELINES,
     ActionMap,
+    AnchoredDriver,
     ConstantSpeed,
     Controller,
     ObservationReader,
@@ -18,6 +19,7 @@ from kinetosis.agents.search import Episodes, SpeedSearch, best_constant_speed, 
 __all__ = [
     "BASELINES",
     "ActionMap",
+    "AnchoredDriver",
     "ConstantSpeed",
     "Controller",
     "Episodes",

@@ -21,6 +21,9 @@ Baselines (:func:`make_baseline`, parameters in ``configs/agents/baselines.yaml`
   speed, gentler acceleration, deceleration and jerk;
 * ``regen_first``: the speed-limit driver with regen share 1 (all braking by the motor as far as its limits
   allow; the powertrain fills the rest with the friction brakes).
+* ``comfort_anchored``: the comfort driver (its parameters, the same overrides) asked of the env through the
+  driver-anchored speed channel instead of the raw acceleration (:class:`AnchoredDriver`); it drives the
+  scenario's own ``speed_factor`` mode, and shows which drives that action space can express.
 
 Observations are read with the env's public layout (``DriveSimulation.observation_layout``): physical value
 = observation × scale.
@@ -38,7 +41,7 @@ from kinetosis.envs.drive import ACTION_NAMES, KMH, DriveSimulation, ScenarioCon
 from kinetosis.envs.vehicles.driver import Driver, DriverParams
 from pydantic import Field, NonNegativeFloat, PositiveFloat
 
-BASELINES = ("constant_speed", "speed_limit", "comfort", "regen_first")
+BASELINES = ("constant_speed", "speed_limit", "comfort", "regen_first", "comfort_anchored")
 """Names accepted by :func:`make_baseline`."""
 
 _CURVATURE_RATE_FLOOR = 1e-12  # 1/m²; |dκ/ds| below this counts as constant curvature (no lateral-jerk limit)
@@ -305,8 +308,9 @@ class PreviewDriver:
                                                                      self.lateral_jerk_max))
         return self.driver.target_speed(curvature, speed_limit)
 
-    def act(self, observation: np.ndarray) -> np.ndarray:
-        """Actions (N, A) for observations (N, D); advances the driver state by ``policy_dt``."""
+    def acceleration(self, observation: np.ndarray) -> np.ndarray:
+        """The driver's acceleration command (N,) [m/s²] for observations (N, D); advances its state by
+        ``policy_dt``."""
         observation = self.reader.check(observation)
         n = observation.shape[0]
         if self.state is None or self.state.shape[0] != n:
@@ -314,7 +318,88 @@ class PreviewDriver:
         speed = self.reader.field(observation, "speed")[:, 0]
         target, braking_ahead = self.target_speed(observation)
         self.state, acceleration = self.driver.acceleration(self.state, speed, target, braking_ahead, self.policy_dt)
-        return self.actions(acceleration)
+        return acceleration
+
+    def act(self, observation: np.ndarray) -> np.ndarray:
+        """Actions (N, A) for observations (N, D); advances the driver state by ``policy_dt``."""
+        return self.actions(self.acceleration(observation))
+
+
+@dataclass
+class AnchoredDriver:
+    """A driver's acceleration, asked of the env through the driver-anchored speed channel (``speed_factor`` modes).
+
+    The env's own driver tracks f · v_T, the policy's factor f on its look-ahead target speed v_T, with its PI loop
+    (``Driver.acceleration``): wanted = f (k_p v_T − a_p v / v_T [braking ahead]) + k_i I − k_p v. Each step this
+    controller takes the acceleration c that ``wanted`` (a :class:`PreviewDriver`, e.g. the comfort driver) would
+    command and solves the loop for the factor that makes the env command it, f = (c + k_p v − k_i I) / (k_p v_T −
+    a_p v / v_T [braking]), clipped to the scenario's [speed_factor_min, speed_factor_max]; it mirrors the env
+    driver's integral I by running the same loop on the factor it sent. Where the clip binds the env commands
+    what f allows. It shows what the speed channel can express: the comfort driver through it drives as the
+    comfort driver does (tests/agents/test_controllers.py), so any policy the comfort family contains is a policy
+    of the speed_factor action space.
+
+    Parameters
+    ----------
+    name
+        The baseline's name.
+    wanted
+        The driver whose acceleration is asked for (its own state advances in :meth:`act`).
+    env_driver
+        The scenario's driver model (what the speed factor scales).
+    lowest, highest
+        The scenario's speed_factor_min and speed_factor_max.
+    regen_action
+        The constant regen action (driver-anchored: 0 regen first), used where the mode has a regen channel.
+    action_mode
+        The scenario's speed_factor mode.
+    """
+
+    name: str
+    wanted: PreviewDriver
+    env_driver: Driver
+    lowest: float
+    highest: float
+    regen_action: float
+    action_mode: str
+    state: np.ndarray | None = field(default=None, init=False)
+
+    @property
+    def reader(self) -> ObservationReader:
+        """The scenario's observation layout."""
+        return self.wanted.reader
+
+    def reset(self, n: int, mask: np.ndarray | None = None) -> None:
+        """Zero both drivers' state for all n rows (mask None) or the masked rows."""
+        self.wanted.reset(n, mask)
+        if mask is None:
+            self.state = self.env_driver.initial_state(_row_count(n))
+        else:
+            self.state = self.env_driver.reset(self.state, _mask(mask, n))
+
+    def act(self, observation: np.ndarray) -> np.ndarray:
+        """Actions (N, A) float32 for observations (N, D); advances both drivers' state by one policy step."""
+        wanted = self.wanted.acceleration(observation)
+        reader = self.reader
+        observation = reader.check(observation)
+        speed = reader.field(observation, "speed")[:, 0]
+        target, braking_ahead = self.env_driver.target_speed(reader.field(observation, "preview_curvature"),
+                                                             reader.field(observation, "preview_speed_limit"))
+        p = self.env_driver.params
+        per_factor = p.speed_gain * target - np.where(braking_ahead, p.planning_decel * speed / np.maximum(target,
+                                                                                                       1e-3), 0.0)
+        needed = wanted + p.speed_gain * speed - p.speed_integral_gain * self.state[:, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            factor = np.where(per_factor > 0.0, needed / per_factor, self.lowest)
+        factor = np.clip(np.nan_to_num(factor, nan=self.lowest), self.lowest, self.highest)
+        self.state, _ = self.env_driver.acceleration(self.state, speed, target, braking_ahead, self.wanted.policy_dt,
+                                                     factor)
+        names = ACTION_NAMES[self.action_mode]
+        actions = np.zeros((observation.shape[0], len(names)))
+        actions[:, 0] = 1.0 - 2.0 * (self.highest - factor) / (self.highest - self.lowest)  # envs.drive.speed_factor⁻¹
+        if "regen_share" in names:
+            actions[:, names.index("regen_share")] = self.regen_action
+        return np.clip(actions, -1.0, 1.0).astype(np.float32)
 
 
 @dataclass
@@ -415,7 +500,7 @@ def make_baseline(name: str, scenario: ScenarioConfig, config: str | Path | None
         regen_first = ActionMap.from_scenario(scenario, regen_share=1.0)
         return PreviewDriver(name, simulation.driver, scenario.policy_dt, reader, regen_first)
     baselines = load_baselines(config)
-    section = getattr(baselines, name)
+    section = getattr(baselines, "comfort" if name == "comfort_anchored" else name)
     chosen = validate_mapping(type(section), {**section.model_dump(), **params}, f"make_baseline({name!r})")
     actions = ActionMap.from_scenario(scenario, chosen.regen_share)
     if name == "constant_speed":
@@ -424,6 +509,14 @@ def make_baseline(name: str, scenario: ScenarioConfig, config: str | Path | None
         return PreviewDriver(name, simulation.driver, scenario.policy_dt, reader, actions)
     limits = chosen.model_dump(exclude={"regen_share", "lateral_jerk_max"})
     driver_params = validate_mapping(DriverParams, {**simulation.driver.params.model_dump(), **limits},
-                                     "make_baseline('comfort') driver parameters")
+                                     f"make_baseline({name!r}) driver parameters")
     driver = Driver(driver_params, scenario.preview_spacing, scenario.preview_points)
-    return PreviewDriver(name, driver, scenario.policy_dt, reader, actions, chosen.lateral_jerk_max)
+    comfort = PreviewDriver(name, driver, scenario.policy_dt, reader, actions, chosen.lateral_jerk_max)
+    if name == "comfort":
+        return comfort
+    if ACTION_NAMES[scenario.action_mode][0] != "speed_factor":
+        raise ValueError(f"baseline 'comfort_anchored' drives a speed_factor action mode; the scenario has "
+                         f"{scenario.action_mode!r}")
+    # the driver-anchored regen action whose share is the comfort section's: share = min(2 (a + 1), 1)
+    return AnchoredDriver(name, comfort, simulation.driver, scenario.speed_factor_min, scenario.speed_factor_max,
+                          chosen.regen_share / 2.0 - 1.0, scenario.action_mode)

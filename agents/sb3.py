@@ -21,6 +21,7 @@ hyperparameter file that ``kinetosis train`` reads too, so one file serves both:
       checkpoint_freq: 100000          # rl-zoo3: --save-freq
       torch_threads: 1                 # rl-zoo3: --num-threads
       stagger_seconds: 240             # spread the training episodes along the route first (rl-zoo3: none)
+      imitate: {controller: "baseline:comfort_anchored", timesteps: 131072}   # optional warm start (rl-zoo3: none)
 
 ``env_kwargs`` holds the ``scenario`` (``configs/scenarios/NAME.yaml`` or a path) and any ``ScenarioConfig``
 field to override. ``policy_kwargs`` is a mapping, or rl-zoo3's Python form
@@ -142,6 +143,17 @@ class EvalConfig(FrozenModel):
     episodes: PositiveInt = Field(4, description="episodes per evaluation, run as one batch")
 
 
+class ImitationConfig(FrozenModel):
+    """A warm start by behaviour cloning before the RL run (``kinetosis.training.imitation``)."""
+
+    controller: str = Field(description="the demonstrator: baseline:NAME[:key=value,...] or optimized:PATH "
+                            "(kinetosis.agents.specs), driving the training scenario's own action mode")
+    timesteps: PositiveInt = Field(131_072, description="demonstration env steps, all training envs together")
+    epochs: PositiveInt = Field(20, description="passes over the demonstration")
+    batch_size: PositiveInt = 2048
+    learning_rate: PositiveFloat = 1e-3
+
+
 class AgentConfig(FrozenModel):
     """One training run: algorithm, env scenario, vector size, budget, policy, normalisation, hyperparameters."""
 
@@ -169,6 +181,8 @@ class AgentConfig(FrozenModel):
         "stagger_steps) [s]; about one episode's length spreads them over the whole route")
     torch_threads: PositiveInt = Field(1, description="torch CPU threads (1 keeps runs bit-reproducible and "
                                        "leaves the cores to the simulation)")
+    imitate: ImitationConfig | None = Field(None, description="clone a scripted controller's actions into the policy "
+                                            "before the RL run (a new run only; rl-zoo3 ignores it)")
 
     def typed_hyperparameters(self, where: str = "hyperparameters") -> PPOHyperparameters | SACHyperparameters:
         """The hyperparameters validated against the algorithm's model (typos name their field)."""
@@ -192,6 +206,7 @@ class KinetosisSection(FrozenModel):
     torch_threads: PositiveInt = 1
     stagger_seconds: NonNegativeFloat = Field(0.0, description="AgentConfig.stagger_seconds (rl-zoo3 has none)")
     shards: PositiveInt | None = Field(None, description="AgentConfig.shards (rl-zoo3 has none)")
+    imitate: ImitationConfig | None = Field(None, description="AgentConfig.imitate (rl-zoo3 has none)")
 
 
 ZOO_SECTION_KEYS = ("env_kwargs", "n_envs", "n_timesteps", "policy", "policy_kwargs", "normalize")
@@ -272,7 +287,7 @@ def agent_config_from_mapping(document: Any, where: str) -> AgentConfig:
         "n_timesteps": section.get("n_timesteps"), "policy": section.get("policy", "MlpPolicy"),
         "policy_kwargs": policy_kwargs, "normalize": normalize, "hyperparameters": hyperparameters,
         "eval": extra.eval, "checkpoint_freq": extra.checkpoint_freq, "torch_threads": extra.torch_threads,
-        "stagger_seconds": extra.stagger_seconds, "shards": extra.shards,
+        "stagger_seconds": extra.stagger_seconds, "shards": extra.shards, "imitate": extra.imitate,
     }, f"{where}: {env_id}")
     config.typed_hyperparameters(f"{where}: {env_id}")
     return config
@@ -298,7 +313,8 @@ def agent_config_mapping(config: AgentConfig) -> dict[str, Any]:
     return {config.env: section, "kinetosis": {
         "algo": config.algo, "seed": config.seed, "eval": config.eval.model_dump(),
         "checkpoint_freq": config.checkpoint_freq, "torch_threads": config.torch_threads,
-        "stagger_seconds": config.stagger_seconds, **({"shards": config.shards} if config.shards else {})}}
+        "stagger_seconds": config.stagger_seconds, **({"shards": config.shards} if config.shards else {}),
+        **({"imitate": config.imitate.model_dump()} if config.imitate is not None else {})}}
 
 
 def load_agent_config(name_or_path: str | Path) -> AgentConfig:

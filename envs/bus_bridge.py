@@ -28,7 +28,7 @@ reads the driver's target without advancing anything, and the observation carrie
 
 ## Observation Space
 
-``Box(-inf, inf, (D,), float32)``, D = 15 + 3K (K = preview_points, default 12 → D = 51). Each field is its
+``Box(-inf, inf, (D,), float32)``, D = 17 + 3K (K = preview_points, default 12 → D = 53). Each field is its
 physical value divided by the scale:
 
 | field | width | unit | scale | meaning |
@@ -49,6 +49,8 @@ physical value divided by the scale:
 | distance_to_go | 1 | m | route length | |
 | elapsed_time | 1 | s | max_episode_seconds | |
 | driver_target_speed | 1 | m/s | 30 | the driver model's look-ahead target speed, which speed_factor scales |
+| driver_command | 1 | m/s² | 3 | the driver's speed loop: its last acceleration command (its jerk limit ramps from it) |
+| driver_speed_integral | 1 | m | 10 | the driver's speed loop: its integral of the speed error |
 
 ## Rewards
 
@@ -106,6 +108,9 @@ makes a clip (it needs moviepy). With ``render_mode=None`` (the default) ``rende
 
 ## Version History
 
+* v0, release 0.3: the observation gained the driver's speed-loop state, ``driver_command`` and
+  ``driver_speed_integral`` (D = 53): the next step's acceleration under a speed factor depends on it, and without it
+  a policy could not tell where the loop's jerk-limited ramp stood.
 * v0, release 0.2: the driver-anchored ``speed_factor`` action modes are the default; release 0.1's modes are
   ``accel``/``accel+steer`` (the old names are an error that says so); the observation gained
   ``driver_target_speed`` (D = 51).

@@ -74,6 +74,8 @@ As BusBridge (``render_mode="rgb_array"`` or ``"human"``; ``kinetosis.envs.rende
 
 ## Version History
 
+* v0, release 0.3: the observation gained the driver's speed-loop state (``driver_command``,
+  ``driver_speed_integral``), as BusBridge's.
 * v0, release 0.2: the driver-anchored ``speed_factor`` action modes are the default; release 0.1's modes are
   ``accel...`` (the old names are an error that says so); the observation gained ``driver_target_speed``.
 * v0, release 0.1: initial release.

@@ -786,6 +786,10 @@ class DriveSimulation:
             ObservationField("elapsed_time", 1, self.config.max_episode_seconds, "s", "time since the reset"),
             ObservationField("driver_target_speed", 1, 30.0, "m/s", "the driver model's look-ahead target speed "
                              "(what speed_factor scales)"),
+            ObservationField("driver_command", 1, 3.0, "m/s²", "the driver's speed loop: its last acceleration "
+                             "command (what its jerk limit ramps from)"),
+            ObservationField("driver_speed_integral", 1, 10.0, "m", "the driver's speed loop: its integral of the "
+                             "speed error"),
         )
 
     def observation(self) -> np.ndarray:
@@ -818,6 +822,9 @@ class DriveSimulation:
         raw[:, column["distance_to_go"]] = self.route.length - frame[:, 0]
         raw[:, column["elapsed_time"]] = self.time
         raw[:, column["driver_target_speed"]] = self.driver_target_speed()[0]
+        # the speed loop's state (DRIVER_STATES), on which its next command under a speed factor depends
+        raw[:, column["driver_command"]] = self.driver_state[:, 1]
+        raw[:, column["driver_speed_integral"]] = self.driver_state[:, 0]
         observation = np.empty(raw.shape, dtype=np.float32)
         _scale_and_clip(raw, scales, OBSERVATION_BOUND, observation)
         return observation

@@ -51,8 +51,8 @@ speed_excess   0.90 m²/s           −1              2.2 m²/s         −0.1
 terminal       0                   −10             0                −10
 =============  ==================  ==============  ===============  ================
 
-**Presets** (``configs/rewards/``: ``balanced``, ``sickness_first``): a scenario may instead name a preset,
-``reward_preset: NAME``, whose file prices every cost in seconds of travel time (:class:`RewardPreset`): seconds
+**Presets** (``configs/rewards/``: ``balanced``, ``gentle``, ``sickness_first``): a scenario may instead name a
+preset, ``reward_preset: NAME``, whose file prices every cost in seconds of travel time (:class:`RewardPreset`): seconds
 per m/s^1.5 of the worst occupant's MSDV, per m/s² of their comfort value a_v, per MJ, per m² s of lane offset, per
 m²/s of speed excess, per failure. :func:`priced_weights` turns the prices into weights at the scenario's
 ``reward_reference`` (the speed-limit driver's episode sums, :class:`RewardReference`), so that a user reads the
@@ -192,7 +192,7 @@ def exchange_rates(preset: RewardPreset, reference: RewardReference) -> dict[str
             "msdv_cut_30_percent_share_of_time": cut / reference.travel_time}
 
 
-REWARD_PRESETS = ("balanced", "sickness_first")
+REWARD_PRESETS = ("balanced", "gentle", "sickness_first")
 """The shipped presets (``configs/rewards``)."""
 
 

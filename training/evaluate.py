@@ -2,9 +2,9 @@
 
 A policy is a training run folder (``RUN`` or ``RUN:best``/``RUN:final``; its VecNormalize statistics are
 loaded and frozen; a ``kinetosis rllib-train`` run gives its final RLlib policy), ``baseline:NAME``
-(``constant_speed``, ``speed_limit``, ``comfort``, ``regen_first``; ``baseline:constant_speed:speed_kmh=70`` sets
-a parameter) or ``optimized:PATH`` (a route profile of ``kinetosis optimize``, replayed). Each runs K episodes with
-deterministic actions
+(``constant_speed``, ``speed_limit``, ``comfort``, ``regen_first``, ``comfort_anchored``;
+``baseline:constant_speed:speed_kmh=70`` sets a parameter) or ``optimized:PATH`` (a route profile of
+``kinetosis optimize``, replayed). Each runs K episodes with deterministic actions
 (episode k seeded ``seed + k``, the same roads, wind and deck motion for every policy). The occupant
 signals of every physics sample (``info["occupant_signals"]``) are analysed with the comfort library as a
 recorded drive (``kinetosis analyze``): per occupant the weighted r.m.s. of each axis, the total value
@@ -43,8 +43,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from kinetosis.agents.controllers import BASELINES, Controller, SB3Policy, driving_scenario, make_baseline
+from kinetosis.agents.controllers import Controller, SB3Policy, driving_scenario
 from kinetosis.agents.sb3 import load_model
+from kinetosis.agents.specs import SCRIPTED_PREFIXES, scripted_controller
 from kinetosis.envs.comfort import metrics
 from kinetosis.envs.comfort.spectra import MIN_SAMPLES as MIN_SEGMENT_SAMPLES
 from kinetosis.envs.comfort.spectra import weight_rows
@@ -67,21 +68,8 @@ COMPONENTS = ("x", "y", "z", "roll", "pitch", "yaw")
 def parse_policy(spec: str, scenario: ScenarioConfig) -> tuple[str, Controller]:
     """A policy label and controller from ``baseline:NAME[:key=value,...]``, ``optimized:PATH`` (a ``kinetosis
     optimize`` output folder or its profile.json) or ``RUN[:best|:final]``."""
-    if spec.startswith("baseline:"):
-        _, name, *rest = spec.split(":", 2)
-        if name not in BASELINES:
-            raise ConfigError(f"policy {spec!r}: unknown baseline {name!r}; choose one of {', '.join(BASELINES)}")
-        params = {}
-        for item in (rest[0].split(",") if rest else []):
-            key, sep, value = item.partition("=")
-            if not sep:
-                raise ConfigError(f"policy {spec!r}: parameter {item!r} must be key=value")
-            params[key] = float(value)
-        return spec, make_baseline(name, scenario, **params)
-    if spec.startswith("optimized:"):
-        from kinetosis.agents.profile import profile_controller
-
-        return spec, profile_controller(spec[len("optimized:"):], scenario)
+    if spec.startswith(SCRIPTED_PREFIXES):
+        return spec, scripted_controller(spec, scenario)
     path, _, which = spec.rpartition(":") if not Path(spec).exists() and ":" in spec else (spec, "", "")
     from kinetosis.training.rllib import is_rllib_run, load_rllib_policy
 

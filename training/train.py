@@ -14,6 +14,8 @@ is the batched drive simulation behind SB3's ``VecMonitor`` and ``VecNormalize``
   deterministic actions, with the statistics it was evaluated with), ``eval/evaluations.npz``; a checkpoint
   also holds the evaluations so far and the best mean reward, so a resumed run keeps both (a worse model
   never replaces ``best/``, and the evaluation history continues);
+* ``imitation.json`` where the config has an ``imitate`` section: the behaviour-cloning warm start's
+  demonstration size and action errors before and after (:mod:`kinetosis.training.imitation`);
 * ``logs/``: TensorBoard events and ``progress.csv`` with SB3's metrics and, per rollout and per episode, each
   reward term raw (its unit in the tag) and weighted, and each occupant's MSDV (``DriveTermsCallback`` in
   :mod:`kinetosis.agents.sb3` names every tag).
@@ -29,6 +31,7 @@ folder is an error.
 from __future__ import annotations
 
 import argparse
+import json
 import pickle
 import random
 import shutil
@@ -55,6 +58,7 @@ from kinetosis.agents.sb3 import (
 )
 from kinetosis.envs.config import ConfigError, atomic_write_text, check_output_folder, load_yaml, validate_mapping
 from kinetosis.envs.drive import ScenarioConfig
+from kinetosis.training.imitation import imitate
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList
 from stable_baselines3.common.logger import configure
@@ -68,6 +72,7 @@ MODEL_FILE = "model.zip"
 NORMALIZATION_FILE = "vecnormalize.pkl"
 STATE_FILE = "state.pkl"
 REPLAY_FILE = "replay_buffer.pkl"
+IMITATION_FILE = "imitation.json"
 ROLLOUT_LOG_TIMESTEPS = 2048
 """Off-policy runs: timesteps between TensorBoard records of the reward terms (on-policy: every rollout)."""
 BEST_MODEL_FILE = "best_model.zip"
@@ -392,6 +397,11 @@ def _train_locked(config: AgentConfig, run_dir: Path, resume: bool, progress_bar
         _write_run_configs(config, scenario, run_dir)
         env = make_vec_env(config, scenario, config.n_envs, seed=config.seed, stagger=True, shards=config.shards)
         model = make_model(config, env)
+        if config.imitate is not None:
+            cloned = imitate(model, env, config.imitate, scenario, config.seed, progress_bar)
+            atomic_write_text(run_dir / IMITATION_FILE, json.dumps(cloned, indent=1))
+            print(f"kinetosis train: cloned {config.imitate.controller} from {cloned['demonstration_steps']:.0f} steps "
+                  f"(action mean squared error {cloned['action_mse_before']:.4f} -> {cloned['action_mse_after']:.4f})")
         logs = run_dir / "logs" / "run"
     model.set_logger(configure(str(logs), ["csv", "tensorboard"]))
 

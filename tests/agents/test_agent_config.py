@@ -23,7 +23,8 @@ from kinetosis.agents.sb3 import (
 )
 from kinetosis.envs.config import ConfigError, shipped_config
 
-SHIPPED = ("ppo_busbridge", "ppo_busbridge_quick", "ppo_carroute", "sac_carroute", "sac_busbridge")
+SHIPPED = ("ppo_busbridge", "ppo_busbridge_quick", "ppo_carroute", "sac_carroute", "sac_busbridge",
+           "ppo_carroute_gentle")
 
 
 @pytest.mark.parametrize("name", SHIPPED)

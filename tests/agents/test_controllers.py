@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from kinetosis.agents import (
     BASELINES,
+    AnchoredDriver,
     ConstantSpeed,
     Controller,
     PreviewDriver,
@@ -70,7 +71,8 @@ def test_actions_have_the_modes_shape_and_stay_in_the_action_space(base, mode):
     scenario = base.model_copy(update={"action_mode": mode})
     env = DriveVectorEnv(scenario, 3)
     observation, _ = env.reset(seed=1)
-    names = [n for n in BASELINES if n != "regen_first" or "regen_share" in ACTION_NAMES[mode]]
+    names = [n for n in BASELINES if (n != "regen_first" or "regen_share" in ACTION_NAMES[mode])
+             and (n != "comfort_anchored" or mode.startswith("speed_factor"))]
     for name in names:
         controller = make_baseline(name, scenario)
         assert isinstance(controller, Controller) and controller.name == name
@@ -83,11 +85,11 @@ def test_actions_have_the_modes_shape_and_stay_in_the_action_space(base, mode):
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.lists(st.floats(-1e3, 1e3), min_size=51, max_size=51), st.sampled_from(BASELINES))
+@given(st.lists(st.floats(-1e3, 1e3), min_size=53, max_size=53), st.sampled_from(BASELINES))
 def test_actions_stay_in_the_action_space_for_any_observation(values, name):
-    scenario = CAR  # speed_factor+steer+regen: every baseline applies (they drive accel+steer+regen)
+    scenario = CAR  # speed_factor+steer+regen: every baseline applies (they drive accel+steer+regen or it)
     controller = _cached_car_baseline(name)
-    observation = np.array([values, np.zeros(51)], dtype=np.float32)
+    observation = np.array([values, np.zeros(53)], dtype=np.float32)
     limits = controller.reader.slices["preview_speed_limit"]
     observation[:, limits] = np.abs(observation[:, limits])  # speed limits are ≥ 0 in any env observation
     controller.reset(2)
@@ -212,16 +214,45 @@ def test_misspelled_or_out_of_range_parameters_are_errors_naming_them():
 
 def test_regen_first_sends_full_regen_and_the_others_their_share():
     regen_index = ACTION_NAMES[CAR.action_mode].index("regen_share")
-    observation = np.zeros((1, 51), dtype=np.float32)
+    observation = np.zeros((1, 53), dtype=np.float32)
     for name, share in (("regen_first", 1.0), ("speed_limit", 0.5), ("comfort", 0.5)):
         controller = make_baseline(name, CAR)
         controller.reset(1)
         assert 0.5 * (controller.act(observation)[0, regen_index] + 1.0) == pytest.approx(share)  # env: (a + 1) / 2
+    for share in (0.5, 1.0):  # the driver-anchored regen channel: share min(2 (a + 1), 1)
+        controller = make_baseline("comfort_anchored", CAR, regen_share=share)
+        controller.reset(1)
+        assert min(2.0 * (controller.act(observation)[0, regen_index] + 1.0), 1.0) == pytest.approx(share)
 
 
 def test_types_of_the_baselines():
     assert isinstance(make_baseline("constant_speed", CAR), ConstantSpeed)
     assert isinstance(make_baseline("speed_limit", CAR), PreviewDriver)
+    assert isinstance(make_baseline("comfort_anchored", CAR), AnchoredDriver)
+    with pytest.raises(ValueError, match="speed_factor action mode"):
+        make_baseline("comfort_anchored", CAR.model_copy(update={"action_mode": "accel+steer+regen"}))
+
+
+def test_the_comfort_driver_through_the_speed_channel_drives_as_the_comfort_driver(curve_route):
+    """Each step the anchored controller solves the env driver's speed loop for the factor that makes it command
+    the comfort driver's acceleration; the speed and MSDV then follow the comfort driver's own drive (the raw
+    acceleration channel) to within the observation's float32 rounding, where the factor's floor leaves room (here
+    0.3: at the shipped 0.7 the floor binds as the comfort driver starts gently from 30 towards 50 km/h)."""
+    scenario = CAR.model_copy(update={"route": curve_route, "initial_speed_kmh": 30.0, "max_episode_seconds": 60.0,
+                                      "speed_factor_min": 0.3})
+    comfort, anchored = make_baseline("comfort", scenario), make_baseline("comfort_anchored", scenario)
+    direct, through = drive(comfort, scenario), drive(anchored, scenario)
+    reader = comfort.reader
+    assert direct[1]["termination_reason"][0] == through[1]["termination_reason"][0] == "route_end"
+    assert len(through[0]) == pytest.approx(len(direct[0]), abs=2)  # the same travel time, ±0.2 s
+    steps = min(len(through[0]), len(direct[0]))
+    speeds = [reader.field(run[0][:steps, 0], "speed")[:, 0] for run in (direct, through)]
+    np.testing.assert_allclose(speeds[1], speeds[0], atol=0.05)  # m/s
+    assert through[1]["msdv"][0].max() == pytest.approx(direct[1]["msdv"][0].max(), rel=0.01)
+    # and it is not the speed-limit driver: the speed channel at +1 drives otherwise
+    limit = reader.field(drive(make_baseline("speed_limit", scenario), scenario)[0][:, 0], "speed")[:, 0]
+    shared = min(len(limit), steps)
+    assert len(limit) < steps - 20 and np.max(np.abs(limit[:shared] - speeds[0][:shared])) > 1.0
 
 
 class _RecordingModel:

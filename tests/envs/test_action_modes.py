@@ -96,6 +96,35 @@ def test_regen_zero_is_regen_first_and_minus_one_all_friction():
     assert friction[-1.0] > friction[0.0]
 
 
+def test_the_observation_carries_the_speed_loops_state_that_sets_its_next_command():
+    """Under a speed factor the next command is f (k_p v_T − a_p v / v_T [braking]) + k_i I − k_p v, clipped to the
+    limits and to ±j_max Δt of the last command: from the observation's own fields (speed, target, command,
+    integral) the next command follows, as the driver model computes it."""
+    scenario = car_scenario(action_mode="speed_factor+steer+regen", max_episode_seconds=60.0)
+    simulation = DriveSimulation(scenario, 2)
+    observation = simulation.reset(np.ones(2, dtype=bool), [np.random.SeedSequence(3), np.random.SeedSequence(4)])
+    slices = {field.name: i for i, field in enumerate(f for f in simulation.observation_layout() for _ in
+                                                      range(f.width))}
+    scales = {field.name: field.scale for field in simulation.observation_layout()}
+    field = lambda name: observation[:, slices[name]].astype(np.float64) * scales[name]  # noqa: E731
+    np.testing.assert_array_equal(field("driver_command"), 0.0)  # a fresh loop
+    action = np.array([[0.2, 0.0, 0.0], [-0.5, 0.1, -0.3]])
+    largest = 0.0
+    for _ in range(80):
+        state = np.stack([field("driver_speed_integral"), field("driver_command")], axis=1)
+        target, braking = simulation.driver_target_speed()
+        factor = speed_factor(action[:, 0], scenario.speed_factor_min, scenario.speed_factor_max)
+        _, predicted = simulation.driver.acceleration_numpy(state, field("speed"), target, braking,
+                                                            scenario.policy_dt, factor)
+        observation = simulation.step(action).observation
+        np.testing.assert_allclose(field("driver_command"), predicted, atol=1e-5)  # float32 observation
+        np.testing.assert_allclose(field("driver_command"), simulation.driver_state[:, 1], rtol=1e-6, atol=1e-7)
+        np.testing.assert_allclose(field("driver_speed_integral"), simulation.driver_state[:, 0], rtol=1e-6,
+                                   atol=1e-7)
+        largest = max(largest, float(np.abs(field("driver_command")).max()))
+    assert largest > 0.5  # the loop moved: m/s²
+
+
 def test_driver_target_speed_changes_no_state():
     scenario = car_scenario()
     plain, probed = DriveSimulation(scenario, 2), DriveSimulation(scenario, 2)

@@ -91,8 +91,8 @@ def test_spaces_match_the_docstring_tables(env_id):
         if re.fullmatch(r"[0-9.]+", scale):
             assert float(scale) == field.scale
     width = sum(f.width for f in layout)
-    stated = re.search(r"D = 15 \+ 3K \(K = preview_points, default 12 → D = (\d+)\)", bus_bridge.__doc__)
-    assert int(stated.group(1)) == width == 15 + 3 * 12
+    stated = re.search(r"D = 17 \+ 3K \(K = preview_points, default 12 → D = (\d+)\)", bus_bridge.__doc__)
+    assert int(stated.group(1)) == width == 17 + 3 * 12
     assert env.observation_space.shape == (width,)
 
 

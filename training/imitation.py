@@ -1,0 +1,107 @@
+"""Behaviour cloning as a warm start: the policy learns a scripted controller's actions before its RL run.
+
+``kinetosis train`` calls :func:`imitate` on a new run whose agent config has an ``imitate`` section
+(:class:`~kinetosis.agents.sb3.ImitationConfig`): the demonstrator (``baseline:...`` or ``optimized:...``,
+:mod:`kinetosis.agents.specs`) drives the training env itself for ``timesteps`` steps (all envs together), so
+VecNormalize's statistics warm up on its drive; the policy's deterministic action (PPO: the Gaussian's mean; SAC:
+the squashed mean) is then fitted to the demonstrator's actions on the observations normalised with the final
+statistics, by mean squared error with Adam over shuffled minibatches. PPO's value function is fitted alongside to
+the demonstration's discounted returns of the rewards the learner sees (normalised where VecNormalize normalises
+them; the last steps of a sub-env's demonstration, whose episode goes on, are counted without a bootstrap), so its
+first advantages are not those of a random critic, which would undo the cloned policy. Everything is seeded by the
+run's seed, so a run with a warm start is as reproducible as one without.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import torch
+from kinetosis.agents.controllers import driving_scenario
+from kinetosis.agents.sb3 import ImitationConfig
+from kinetosis.agents.specs import scripted_controller
+from kinetosis.envs.config import ConfigError
+from kinetosis.envs.drive import ScenarioConfig
+from stable_baselines3.common.base_class import BaseAlgorithm
+from stable_baselines3.common.vec_env import VecEnv, VecNormalize
+from tqdm.auto import tqdm
+
+
+def demonstrate(env: VecEnv, settings: ImitationConfig, scenario: ScenarioConfig, progress: bool = False,
+                gamma: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Drive ``env`` with the demonstrator; returns the raw observations (S, D) it acted on, its actions (S, A) and
+    the discounted returns (S,) from each step with ``gamma`` (zeros without one), in step-major order.
+
+    Each sub-env's episodes run on through the env's own resets (the demonstrator's rows restart with them).
+    """
+    controller = scripted_controller(settings.controller, scenario)
+    if driving_scenario(controller, scenario).action_mode != scenario.action_mode:
+        raise ConfigError(f"imitate.controller {settings.controller!r} drives action mode "
+                          f"{controller.action_mode!r}, not the scenario's {scenario.action_mode!r}: a policy can "
+                          f"only clone actions of its own action space (e.g. baseline:comfort_anchored)")
+    n = env.num_envs
+    steps = math.ceil(settings.timesteps / n)
+    normalized = isinstance(env, VecNormalize)
+    observation = env.reset()
+    controller.reset(n)
+    observations, actions, rewards, dones = [], [], [], []
+    for _ in tqdm(range(steps), desc="demonstration", unit="step", disable=not progress):
+        raw = env.get_original_obs() if normalized else observation
+        action = controller.act(raw)
+        observations.append(np.array(raw, dtype=np.float32))
+        actions.append(action)
+        observation, reward, done, _ = env.step(action)
+        rewards.append(reward)
+        dones.append(done)
+        if done.any():
+            controller.reset(n, mask=done)
+    returns = np.zeros((steps, n))
+    if gamma is not None:
+        following = np.zeros(n)
+        for t in range(steps - 1, -1, -1):  # G_t = r_t + γ G_{t+1}, restarting where an episode ended
+            following = rewards[t] + gamma * np.where(dones[t], 0.0, following)
+            returns[t] = following
+    return np.concatenate(observations), np.concatenate(actions), returns.reshape(-1)
+
+
+def _deterministic_action(model: BaseAlgorithm, observation: torch.Tensor) -> torch.Tensor:
+    """The policy's action without exploration noise, differentiable in its parameters."""
+    if hasattr(model, "actor"):  # SAC: the tanh-squashed mean
+        return model.actor(observation, deterministic=True)
+    return model.policy.get_distribution(observation).distribution.mean  # PPO: the Gaussian's mean
+
+
+def imitate(model: BaseAlgorithm, env: VecEnv, settings: ImitationConfig, scenario: ScenarioConfig, seed: int,
+            progress: bool = False) -> dict[str, float]:
+    """Fit ``model``'s policy to the demonstrator's actions (module docstring); returns what it did: the
+    demonstration's size and the mean squared action error before and after the fit."""
+    critic = not hasattr(model, "actor")  # PPO: its value function too
+    raw, target, returns = demonstrate(env, settings, scenario, progress, model.gamma if critic else None)
+    observation = env.normalize_obs(raw) if isinstance(env, VecNormalize) else raw
+    device = model.policy.device
+    observation = torch.as_tensor(observation, dtype=torch.float32, device=device)
+    target = torch.as_tensor(target, dtype=torch.float32, device=device)
+    returns = torch.as_tensor(returns, dtype=torch.float32, device=device)
+    parameters = model.actor.parameters() if hasattr(model, "actor") else model.policy.parameters()
+    optimizer = torch.optim.Adam(parameters, lr=settings.learning_rate)
+    generator = torch.Generator().manual_seed(seed)
+
+    def error() -> float:
+        with torch.no_grad():
+            return float(torch.mean((_deterministic_action(model, observation) - target) ** 2))
+
+    before = error()
+    model.policy.set_training_mode(True)
+    for _ in tqdm(range(settings.epochs), desc="imitation", unit="epoch", disable=not progress):
+        order = torch.randperm(len(target), generator=generator)
+        for start in range(0, len(target), settings.batch_size):
+            batch = order[start:start + settings.batch_size].to(device)
+            loss = torch.mean((_deterministic_action(model, observation[batch]) - target[batch]) ** 2)
+            if critic:
+                loss = loss + torch.mean((model.policy.predict_values(observation[batch])[:, 0] - returns[batch]) ** 2)
+            optimizer.zero_grad()
+            loss.backward()
+            optimizer.step()
+    model.policy.set_training_mode(False)
+    return {"demonstration_steps": float(len(target)), "action_mse_before": before, "action_mse_after": error()}
