@@ -11,6 +11,8 @@ configs' seeds, their EvalCallback 10 000 + seed), mean and 95 % interval over t
 * T3 bus, 2-year storm, speed factor + steering (``busbridge_2yr_steer``; ``ppo_busbridge``, ``sac_busbridge``): no
   lane departure or lift-off in 20 episodes; return at least the optimiser's best open-loop profile's; the worst
   occupant's lateral seat r.m.s. (Wd) >= 15 % below the speed-limit driver's at <= 5 % more travel time.
+* T1-gentle: T1's criteria on ``carroute_salter_gentle`` (the reward preset ``gentle``), PPO with a behaviour-cloning
+  warm start (``ppo_carroute_gentle``); ``--driver-family`` measures what the speed channel can express there.
 * For every scenario, the gap between the learned policy and the ``kinetosis optimize`` profile (same seeds).
 
 Usage (each step skips what is already done in ``--out``, so an interrupted benchmark resumes, and a larger
@@ -20,6 +22,8 @@ Usage (each step skips what is already done in ``--out``, so an interrupted benc
     python benchmarks/learning.py --optimize --out runs/learning   # the optimiser's profiles (yardstick)
     python benchmarks/learning.py --train --targets T1 --algos ppo --seeds 0 1 2 --out runs/learning
     python benchmarks/learning.py --report --out runs/learning    # evaluate every run, print the table
+    python benchmarks/learning.py --driver-family 84 --targets T1-gentle --out runs/learning  # what the speed
+                                                                   # channel can express, at gentle's prices
     python benchmarks/learning.py --train --report --timesteps 4096 --episodes 2 --out /tmp/tiny   # a smoke run
 
 Each training run writes ``benchmark.json`` beside its run folder with its wall-clock time and end-to-end rate
@@ -67,6 +71,8 @@ class Target:
 TARGETS = {
     "T1": Target({"ppo": "ppo_carroute", "sac": "sac_carroute"}, "carroute_salter",
                  generalisation=("carroute_curvy", "carroute_salter:choice_long_smooth")),
+    # T1's criteria at the reward preset gentle, PPO with a behaviour-cloning warm start
+    "T1-gentle": Target({"ppo": "ppo_carroute_gentle"}, "carroute_salter_gentle"),
     "T3": Target({"ppo": "ppo_busbridge", "sac": "sac_busbridge"}, "busbridge_2yr_steer"),
 }
 OPTIMIZE = {  # the optimiser's settings per scenario (the yardstick of every target and of T2)
@@ -174,7 +180,7 @@ def run_training(out: Path, targets, algos, seeds, timesteps: int | None, max_se
     """Train every (target, algo, seed) run that has no final model of ``timesteps`` (default: the config's) yet,
     resuming an interrupted or shorter run from its last checkpoint; record its wall clock and rate."""
     for target_name in targets:
-        for algo in algos:
+        for algo in (algo for algo in algos if algo in TARGETS[target_name].configs):
             config_name = TARGETS[target_name].configs[algo]
             for seed in seeds:
                 run_dir = out / f"{config_name}-seed{seed}"
@@ -254,7 +260,7 @@ def report(out: Path, targets, algos, seeds) -> list[str]:
             "over training seeds) | optimiser gap | result |", "|---|---|---|---|---|---|---|"]
     for target_name in targets:
         target = TARGETS[target_name]
-        for algo in algos:
+        for algo in (algo for algo in algos if algo in target.configs):
             config_name = target.configs[algo]
             runs = [out / f"{config_name}-seed{seed}" for seed in seeds]
             learned = {run.name: _learned(run, target.scenario, out) for run in runs}
@@ -273,7 +279,7 @@ def report(out: Path, targets, algos, seeds) -> list[str]:
                      for m in learned.values()] if optimized is not None else [])
             gap = f"{100 * _interval(gaps)[0]:+.1f} %" if gaps else "no profile"
             seeds_text = f"train {', '.join(n.rsplit('seed', 1)[1] for n in learned)}; eval 1000-1019"
-            if target_name == "T1":
+            if target_name.startswith("T1"):
                 comfort = _baseline("comfort", target.scenario, out)
                 regen = _baseline("regen_first", target.scenario, out)
                 msdv_cut = [1 - m["msdv"].mean() / comfort["msdv"].mean() for m in learned.values()]
@@ -328,6 +334,50 @@ def _pct(values, sign: bool = False, plain: bool = False) -> str:
     return f"{text} ± {100 * half:.1f} %" if half else f"{text} %"
 
 
+FAMILY_RANGES = {  # the comfort driver's limits, sampled for the driver-family yardstick [m/s², m/s³]
+    "lateral_accel_max": (1.0, 2.0), "lateral_jerk_max": (0.25, 0.6), "accel_max": (0.5, 1.2),
+    "decel_max": (1.0, 2.0), "planning_decel": (0.6, 0.9), "jerk_max": (0.2, 0.6)}
+
+
+def driver_family(out: Path, scenario_name: str, samples: int, seed: int = 0) -> list[str]:
+    """What the speed_factor action space can express on a T1-like scenario: the comfort driver with its limits
+    drawn uniformly from :data:`FAMILY_RANGES`, regen first, driven through the speed channel
+    (``comfort_anchored``), each measured on the held-out seeds; every sample is kept in
+    ``out/driver_family-SCENARIO.jsonl`` (a rerun continues it). Returns the markdown rows: the comfort driver, the
+    family's best return and its best MSDV cut within T1's bounds (time <= +1 % of the comfort driver's, regen >= 95 %
+    of regen-first's)."""
+    scenario = scenario_named(scenario_name)
+    path = out / f"driver_family-{scenario_name.replace(':', '_')}.jsonl"
+    rows = [json.loads(line) for line in path.read_text().splitlines()] if path.is_file() else []
+    draws = np.random.default_rng(seed).uniform(*np.array(list(FAMILY_RANGES.values())).T,
+                                                size=(samples, len(FAMILY_RANGES)))
+    comfort, regen = _baseline("comfort", scenario_name, out), _baseline("regen_first", scenario_name, out)
+    for draw in draws[len(rows):]:
+        limits = {name: round(float(value), 2) for name, value in zip(FAMILY_RANGES, draw, strict=True)}
+        measured = measure(make_baseline("comfort_anchored", scenario, regen_share=1.0, **limits), scenario)
+        rows.append({**limits, "return": float(measured["return"].mean()),
+                     "msdv_cut": 1 - measured["msdv"].mean() / comfort["msdv"].mean(),
+                     "time": measured["travel_time"].mean() / comfort["travel_time"].mean() - 1,
+                     "regen": measured["regenerated"].mean() / regen["regenerated"].mean(),
+                     "failures": int(np.isin(measured["reason"], FAILURES).sum())})
+        path.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(path, "".join(json.dumps(row) + "\n" for row in rows))
+    rows = rows[:samples]
+    within = [r for r in rows if r["time"] <= 0.01 and r["regen"] >= 0.95 and r["failures"] == 0]
+    lines = [f"| {scenario_name} ({scenario.reward_preset}), {len(rows)} drivers | return | MSDV vs comfort | time "
+             f"vs comfort | regen vs regen-first | limits |", "|---|---|---|---|---|---|"]
+    for label, row in (("best return", max(rows, key=lambda r: r["return"])),
+                       ("best MSDV cut within T1's time and regen", max(within, key=lambda r: r["msdv_cut"],
+                                                                        default=None))):
+        if row is None:
+            lines.append(f"| {label} | none | | | | |")
+            continue
+        limits = ", ".join(f"{name} {row[name]}" for name in FAMILY_RANGES)
+        lines.append(f"| {label} | {row['return']:.4f} | {-100 * row['msdv_cut']:+.1f} % | {100 * row['time']:+.1f} % "
+                     f"| {100 * row['regen']:.0f} % | {limits} |")
+    return lines
+
+
 def prices() -> list[str]:
     """Each preset's exchange rate on each shipped preset scenario (a 30 % MSDV cut in seconds and in travel time)."""
     rows = ["| scenario | T_ref s | MSDV_ref m/s^1.5 | preset | 30 % MSDV cut worth |", "|---|---|---|---|---|"]
@@ -356,11 +406,13 @@ def main() -> None:
     parser.add_argument("--generations", type=int, help="override the optimiser's generations (smoke runs)")
     parser.add_argument("--episodes", type=int, default=len(EVAL_SEEDS), help="held-out episodes (default 20)")
     parser.add_argument("--max-seconds", type=float, help="cap training episodes (smoke runs only)")
+    parser.add_argument("--driver-family", type=int, metavar="N", help="measure N comfort-family drivers through "
+                        "the speed channel on the first target's scenario (what the action space can express)")
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args()
     EVAL_SEEDS[:] = range(1000, 1000 + args.episodes)
-    if not (args.prices or args.optimize or args.train or args.report):
-        parser.error("give at least one of --prices, --optimize, --train, --report")
+    if not (args.prices or args.optimize or args.train or args.report or args.driver_family):
+        parser.error("give at least one of --prices, --optimize, --train, --report, --driver-family")
     if args.prices:
         print("\n".join(prices()))
     if args.optimize:
@@ -368,6 +420,8 @@ def main() -> None:
     if args.train:
         run_training(args.out, args.targets, args.algos, args.seeds, args.timesteps, args.max_seconds,
                      not args.no_progress)
+    if args.driver_family:
+        print("\n".join(driver_family(args.out, TARGETS[args.targets[0]].scenario, args.driver_family)))
     if args.report:
         print("\n".join(report(args.out, args.targets, args.algos, args.seeds)))
 
