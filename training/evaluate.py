@@ -50,7 +50,7 @@ from kinetosis.envs.comfort import metrics
 from kinetosis.envs.comfort.spectra import MIN_SAMPLES as MIN_SEGMENT_SAMPLES
 from kinetosis.envs.comfort.spectra import weight_rows
 from kinetosis.envs.config import ConfigError, check_output_folder
-from kinetosis.envs.drive import ScenarioConfig, accel_mode, load_scenario
+from kinetosis.envs.drive import DriveSimulation, ScenarioConfig, accel_mode, load_scenario
 from kinetosis.envs.drive_env import ENERGY_NAMES, DriveVectorEnv
 from kinetosis.envs.sickness.occupant_meters import default_sickness
 from kinetosis.envs.world.route import load_route
@@ -114,6 +114,12 @@ def load_run_policy(run_dir: Path, scenario: ScenarioConfig, which: str = "final
         normalization = _read_run_file(folder / NORMALIZATION_FILE, lambda path: pickle.loads(path.read_bytes()))
         normalization.training = False  # a VecNormalize without its env: only normalize_obs is used
     model = _read_run_file(model_path, lambda path: load_model(config.algo, path))
+    trained_width = model.observation_space.shape[0]
+    width = sum(field.width for field in DriveSimulation(scenario, 1).observation_layout())
+    if trained_width != width:
+        raise ConfigError(f"run {run_dir} was trained on observations {trained_width} wide; this scenario's env gives "
+                          f"{width} (release 0.3 added driver_command and driver_speed_integral, D = 17 + 3 "
+                          f"preview_points; or the scenario's preview_points differ): retrain it for this env")
     return SB3Policy(model, normalization, deterministic=True, name=name, action_mode=trained_on.action_mode)
 
 

@@ -70,6 +70,18 @@ def test_the_run_folder_agent_file_is_the_config_format(tmp_path):
     assert "kinetosis" in yaml.safe_load((tmp_path / "run" / "agent.yaml").read_text())
 
 
+def test_a_run_trained_on_another_observation_is_a_clear_error_naming_both_widths(tmp_path):
+    from kinetosis.training.evaluate import load_run_policy
+
+    config = tiny_config("ppo", n_timesteps=64)
+    train(config, tmp_path / "run", progress_bar=False)
+    scenario = config.scenario_config()
+    assert load_run_policy(tmp_path / "run", scenario).model.observation_space.shape == (53,)
+    wider = scenario.model_copy(update={"preview_points": 13})
+    with pytest.raises(ConfigError, match=r"trained on observations 53 wide; this scenario's env gives 56"):
+        load_run_policy(tmp_path / "run", wider)
+
+
 def test_resume_without_checkpoint_is_a_clear_error(tmp_path, capsys):
     assert main(["train", "--resume", str(tmp_path / "nowhere")]) == 2
     assert "no such folder" in capsys.readouterr().err
