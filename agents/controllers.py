@@ -333,11 +333,14 @@ class AnchoredDriver:
     (``Driver.acceleration``): wanted = f (k_p v_T − a_p v / v_T [braking ahead]) + k_i I − k_p v. Each step this
     controller takes the acceleration c that ``wanted`` (a :class:`PreviewDriver`, e.g. the comfort driver) would
     command and solves the loop for the factor that makes the env command it, f = (c + k_p v − k_i I) / (k_p v_T −
-    a_p v / v_T [braking]), clipped to the scenario's [speed_factor_min, speed_factor_max]; it mirrors the env
-    driver's integral I by running the same loop on the factor it sent. Where the clip binds the env commands
-    what f allows. It shows what the speed channel can express: the comfort driver through it drives as the
-    comfort driver does (tests/agents/test_controllers.py), so any policy the comfort family contains is a policy
-    of the speed_factor action space.
+    a_p v / v_T [braking]), clipped to the scenario's [speed_factor_min, speed_factor_max]. The env loop's integral I
+    is read from the observation (``driver_speed_integral``), so it labels states another policy drove into
+    correctly (``kinetosis.training.imitation``'s DAgger rounds); the wanted driver keeps its own state (its
+    jerk-limited ramp goes on from its own last command, not from what the env was made to command, which a Markov
+    form ramping from ``driver_command`` loses where the clip binds). Where the clip binds the env commands what f
+    allows. It shows what the speed channel can express: the comfort driver through it drives as the comfort driver
+    does (tests/agents/test_controllers.py), so any policy the comfort family contains is a policy of the
+    speed_factor action space.
 
     Parameters
     ----------
@@ -362,7 +365,6 @@ class AnchoredDriver:
     highest: float
     regen_action: float
     action_mode: str
-    state: np.ndarray | None = field(default=None, init=False)
 
     @property
     def reader(self) -> ObservationReader:
@@ -370,30 +372,25 @@ class AnchoredDriver:
         return self.wanted.reader
 
     def reset(self, n: int, mask: np.ndarray | None = None) -> None:
-        """Zero both drivers' state for all n rows (mask None) or the masked rows."""
+        """Zero the wanted driver's state for all n rows (mask None) or the masked rows."""
         self.wanted.reset(n, mask)
-        if mask is None:
-            self.state = self.env_driver.initial_state(_row_count(n))
-        else:
-            self.state = self.env_driver.reset(self.state, _mask(mask, n))
 
     def act(self, observation: np.ndarray) -> np.ndarray:
-        """Actions (N, A) float32 for observations (N, D); advances both drivers' state by one policy step."""
-        wanted = self.wanted.acceleration(observation)
+        """Actions (N, A) float32 for observations (N, D); advances the wanted driver by one policy step."""
         reader = self.reader
         observation = reader.check(observation)
+        wanted = self.wanted.acceleration(observation)
         speed = reader.field(observation, "speed")[:, 0]
+        integral = reader.field(observation, "driver_speed_integral")[:, 0]
         target, braking_ahead = self.env_driver.target_speed(reader.field(observation, "preview_curvature"),
                                                              reader.field(observation, "preview_speed_limit"))
         p = self.env_driver.params
         per_factor = p.speed_gain * target - np.where(braking_ahead, p.planning_decel * speed / np.maximum(target,
                                                                                                        1e-3), 0.0)
-        needed = wanted + p.speed_gain * speed - p.speed_integral_gain * self.state[:, 0]
+        needed = wanted + p.speed_gain * speed - p.speed_integral_gain * integral
         with np.errstate(divide="ignore", invalid="ignore"):
             factor = np.where(per_factor > 0.0, needed / per_factor, self.lowest)
         factor = np.clip(np.nan_to_num(factor, nan=self.lowest), self.lowest, self.highest)
-        self.state, _ = self.env_driver.acceleration(self.state, speed, target, braking_ahead, self.wanted.policy_dt,
-                                                     factor)
         names = ACTION_NAMES[self.action_mode]
         actions = np.zeros((observation.shape[0], len(names)))
         actions[:, 0] = 1.0 - 2.0 * (self.highest - factor) / (self.highest - self.lowest)  # envs.drive.speed_factor⁻¹

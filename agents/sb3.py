@@ -152,6 +152,9 @@ class ImitationConfig(FrozenModel):
     epochs: PositiveInt = Field(20, description="passes over the demonstration")
     batch_size: PositiveInt = 2048
     learning_rate: PositiveFloat = 1e-3
+    rounds: int = Field(0, ge=0, description="DAgger rounds after the first fit (Ross et al. 2011): the policy drives "
+                        "timesteps more steps, the demonstrator labels the states it visited, and the policy is fitted "
+                        "again on everything gathered")
 
 
 class AgentConfig(FrozenModel):
@@ -462,13 +465,23 @@ class ReseededEvalCallback(EvalCallback):
     :meth:`state` and :meth:`restore` carry the best mean reward and the evaluation history across a resume.
     SB3 writes ``evaluations.npz`` in place; here it writes it beside, under a hidden folder, and each
     evaluation's file is renamed over ``<log_path>/evaluations.npz``, so a crash never leaves half a file.
+    With ``evaluate_at_start`` a run that starts from step 0 is evaluated before its first step too (a warm-started
+    policy: the best model is then never worse, on these episodes, than the policy it started from).
     """
 
-    def __init__(self, eval_env: VecEnv, eval_seed: int, log_path: str | None = None, **kwargs: Any) -> None:
+    def __init__(self, eval_env: VecEnv, eval_seed: int, log_path: str | None = None,
+                 evaluate_at_start: bool = False, **kwargs: Any) -> None:
         self.final_log = None if log_path is None else Path(log_path) / "evaluations.npz"
         partial = None if log_path is None else str(Path(log_path) / ".partial")
         super().__init__(eval_env, log_path=partial, **kwargs)
         self.eval_seed = eval_seed
+        self.evaluate_at_start = evaluate_at_start
+
+    def _on_training_start(self) -> None:
+        super()._on_training_start()
+        if self.evaluate_at_start and self.num_timesteps == 0:
+            self.n_calls = 0  # 0 is a multiple of eval_freq: one evaluation (log, best model) of the starting policy
+            self._on_step()
 
     def _on_step(self) -> bool:
         evaluating = self.eval_freq > 0 and self.n_calls % self.eval_freq == 0

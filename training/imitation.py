@@ -5,10 +5,16 @@
 :mod:`kinetosis.agents.specs`) drives the training env itself for ``timesteps`` steps (all envs together), so
 VecNormalize's statistics warm up on its drive; the policy's deterministic action (PPO: the Gaussian's mean; SAC:
 the squashed mean) is then fitted to the demonstrator's actions on the observations normalised with the final
-statistics, by mean squared error with Adam over shuffled minibatches. PPO's value function is fitted alongside to
-the demonstration's discounted returns of the rewards the learner sees (normalised where VecNormalize normalises
-them; the last steps of a sub-env's demonstration, whose episode goes on, are counted without a bootstrap), so its
-first advantages are not those of a random critic, which would undo the cloned policy. Everything is seeded by the
+statistics, by mean squared error with Adam over shuffled minibatches. With ``rounds`` > 0 it goes on as DAgger (Ross,
+Gordon and Bagnell 2011, "A reduction of imitation learning and structured prediction to no-regret online
+learning"): the cloned policy drives ``timesteps`` more steps, the demonstrator rides along and labels every state
+it visited (``baseline:comfort_anchored`` reads the env loop's state from the observation, so its labels are right
+where the clone, not it, drove), and the policy is fitted again on all the labels so far, so it learns what to do
+where its own errors take it. PPO's value function is fitted alongside the first fit, to the demonstration's
+discounted returns of the rewards the learner sees (normalised where VecNormalize normalises them; the last steps of
+a sub-env's demonstration, whose episode goes on, are counted without a bootstrap), so its first advantages are not
+those of a random critic, which would undo the cloned policy; the DAgger drives carry no demonstrator returns, so
+the later fits are of the policy only. Everything is seeded by the
 run's seed, so a run with a warm start is as reproducible as one without.
 """
 
@@ -65,6 +71,27 @@ def demonstrate(env: VecEnv, settings: ImitationConfig, scenario: ScenarioConfig
     return np.concatenate(observations), np.concatenate(actions), returns.reshape(-1)
 
 
+def relabel(env: VecEnv, model: BaseAlgorithm, settings: ImitationConfig, scenario: ScenarioConfig,
+            progress: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Drive ``env`` with ``model``'s deterministic policy for ``settings.timesteps`` steps; returns the raw
+    observations it visited (S, D) and the demonstrator's actions there (S, A), the demonstrator riding along."""
+    controller = scripted_controller(settings.controller, scenario)
+    n = env.num_envs
+    normalized = isinstance(env, VecNormalize)
+    observation = env.reset()
+    controller.reset(n)
+    observations, labels = [], []
+    for _ in tqdm(range(math.ceil(settings.timesteps / n)), desc="DAgger drive", unit="step", disable=not progress):
+        raw = env.get_original_obs() if normalized else observation
+        observations.append(np.array(raw, dtype=np.float32))
+        labels.append(controller.act(raw))
+        action, _ = model.predict(observation, deterministic=True)
+        observation, _, done, _ = env.step(action)
+        if done.any():
+            controller.reset(n, mask=done)
+    return np.concatenate(observations), np.concatenate(labels)
+
+
 def _deterministic_action(model: BaseAlgorithm, observation: torch.Tensor) -> torch.Tensor:
     """The policy's action without exploration noise, differentiable in its parameters."""
     if hasattr(model, "actor"):  # SAC: the tanh-squashed mean
@@ -74,34 +101,49 @@ def _deterministic_action(model: BaseAlgorithm, observation: torch.Tensor) -> to
 
 def imitate(model: BaseAlgorithm, env: VecEnv, settings: ImitationConfig, scenario: ScenarioConfig, seed: int,
             progress: bool = False) -> dict[str, float]:
-    """Fit ``model``'s policy to the demonstrator's actions (module docstring); returns what it did: the
-    demonstration's size and the mean squared action error before and after the fit."""
+    """Fit ``model``'s policy to the demonstrator's actions (module docstring); returns what it did: the labelled
+    steps and the mean squared action error over them before the first fit and after the last."""
     critic = not hasattr(model, "actor")  # PPO: its value function too
     raw, target, returns = demonstrate(env, settings, scenario, progress, model.gamma if critic else None)
-    observation = env.normalize_obs(raw) if isinstance(env, VecNormalize) else raw
-    device = model.policy.device
-    observation = torch.as_tensor(observation, dtype=torch.float32, device=device)
-    target = torch.as_tensor(target, dtype=torch.float32, device=device)
-    returns = torch.as_tensor(returns, dtype=torch.float32, device=device)
+    generator = torch.Generator().manual_seed(seed)
+    normalize = env.normalize_obs if isinstance(env, VecNormalize) else (lambda values: values)
+    before = _fit(model, normalize(raw), target, returns if critic else None, settings, generator, progress)
+    for _ in range(settings.rounds):
+        visited, labels = relabel(env, model, settings, scenario, progress)
+        raw, target = np.concatenate([raw, visited]), np.concatenate([target, labels])
+        _fit(model, normalize(raw), target, None, settings, generator, progress)
+    after = _action_error(model, _tensor(model, normalize(raw)), _tensor(model, target))
+    return {"demonstration_steps": float(len(target)), "action_mse_before": before, "action_mse_after": after}
+
+
+def _tensor(model: BaseAlgorithm, values: np.ndarray) -> torch.Tensor:
+    return torch.as_tensor(values, dtype=torch.float32, device=model.policy.device)
+
+
+def _action_error(model: BaseAlgorithm, observation: torch.Tensor, target: torch.Tensor) -> float:
+    with torch.no_grad():
+        return float(torch.mean((_deterministic_action(model, observation) - target) ** 2))
+
+
+def _fit(model: BaseAlgorithm, observation: np.ndarray, target: np.ndarray, returns: np.ndarray | None,
+         settings: ImitationConfig, generator: torch.Generator, progress: bool) -> float:
+    """``settings.epochs`` passes of Adam on the mean squared action error (plus the critic's on ``returns``, where
+    given); returns the action error before."""
+    observation, target = _tensor(model, observation), _tensor(model, target)
+    values = None if returns is None else _tensor(model, returns)
+    before = _action_error(model, observation, target)
     parameters = model.actor.parameters() if hasattr(model, "actor") else model.policy.parameters()
     optimizer = torch.optim.Adam(parameters, lr=settings.learning_rate)
-    generator = torch.Generator().manual_seed(seed)
-
-    def error() -> float:
-        with torch.no_grad():
-            return float(torch.mean((_deterministic_action(model, observation) - target) ** 2))
-
-    before = error()
     model.policy.set_training_mode(True)
     for _ in tqdm(range(settings.epochs), desc="imitation", unit="epoch", disable=not progress):
         order = torch.randperm(len(target), generator=generator)
         for start in range(0, len(target), settings.batch_size):
-            batch = order[start:start + settings.batch_size].to(device)
+            batch = order[start:start + settings.batch_size].to(model.policy.device)
             loss = torch.mean((_deterministic_action(model, observation[batch]) - target[batch]) ** 2)
-            if critic:
-                loss = loss + torch.mean((model.policy.predict_values(observation[batch])[:, 0] - returns[batch]) ** 2)
+            if values is not None:
+                loss = loss + torch.mean((model.policy.predict_values(observation[batch])[:, 0] - values[batch]) ** 2)
             optimizer.zero_grad()
             loss.backward()
             optimizer.step()
     model.policy.set_training_mode(False)
-    return {"demonstration_steps": float(len(target)), "action_mse_before": before, "action_mse_after": error()}
+    return before

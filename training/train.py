@@ -15,7 +15,8 @@ is the batched drive simulation behind SB3's ``VecMonitor`` and ``VecNormalize``
   also holds the evaluations so far and the best mean reward, so a resumed run keeps both (a worse model
   never replaces ``best/``, and the evaluation history continues);
 * ``imitation.json`` where the config has an ``imitate`` section: the behaviour-cloning warm start's
-  demonstration size and action errors before and after (:mod:`kinetosis.training.imitation`);
+  demonstration size and action errors before and after (:mod:`kinetosis.training.imitation`); such a run is
+  evaluated once before its first RL step, so ``best/`` is the clone itself unless RL beats it;
 * ``logs/``: TensorBoard events and ``progress.csv`` with SB3's metrics and, per rollout and per episode, each
   reward term raw (its unit in the tag) and weighted, and each occupant's MSDV (``DriveTermsCallback`` in
   :mod:`kinetosis.agents.sb3` names every tag).
@@ -411,6 +412,7 @@ def _train_locked(config: AgentConfig, run_dir: Path, resume: bool, progress_bar
         eval_env, config.seed + EVAL_SEED_OFFSET, n_eval_episodes=config.eval.episodes,
         eval_freq=max(1, config.eval.freq // config.n_envs), deterministic=True, verbose=0,
         log_path=str(run_dir / "eval"), callback_on_new_best=BestModelCallback(run_dir / "best"),
+        evaluate_at_start=config.imitate is not None,  # the clone itself is a candidate for best/
     )
     if evaluation_state is not None:
         evaluation.restore(evaluation_state)  # the best so far and the history: best/ is replaced only by a better one

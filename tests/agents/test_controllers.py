@@ -255,6 +255,31 @@ def test_the_comfort_driver_through_the_speed_channel_drives_as_the_comfort_driv
     assert len(limit) < steps - 20 and np.max(np.abs(limit[:shared] - speeds[0][:shared])) > 1.0
 
 
+def test_the_anchored_driver_asks_for_its_acceleration_after_another_policy_drove(curve_route):
+    """It reads the env loop's integral from the observation, not from a mirror of its own factors, so after 3 s of
+    other factors (the integral far from zero) its factor makes the env command the wanted driver's acceleration, to
+    float32 rounding, once the env's jerk limit has caught up with the wanted ramp (what DAgger's labels need)."""
+    scenario = CAR.model_copy(update={"route": curve_route, "initial_speed_kmh": 30.0, "max_episode_seconds": 60.0,
+                                      "speed_factor_min": 0.3})
+    env = DriveVectorEnv(scenario, 2)
+    observation, _ = env.reset(seed=0)
+    other = np.zeros((2, len(ACTION_NAMES[scenario.action_mode])), dtype=np.float32)
+    other[:, 0] = (0.2, 0.6)
+    for _ in range(30):
+        observation = env.step(other)[0]
+    anchored = make_baseline("comfort_anchored", scenario)
+    reader = anchored.reader
+    assert np.all(np.abs(reader.field(observation, "driver_speed_integral")[:, 0]) > 1.0)  # m
+    anchored.reset(2)
+    wanted, commanded = [], []
+    for _ in range(20):
+        action = anchored.act(observation)
+        wanted.append(anchored.wanted.state[:, 1].copy())  # the wanted driver's command this step [m/s²]
+        observation = env.step(action)[0]
+        commanded.append(reader.field(observation, "driver_command")[:, 0])
+    np.testing.assert_allclose(np.array(commanded)[-8:], np.array(wanted)[-8:], atol=1e-5)
+
+
 class _RecordingModel:
     """Stands in for an SB3 model: returns a fixed linear map of what it is given and records the calls."""
 

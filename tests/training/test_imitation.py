@@ -12,7 +12,7 @@ import torch
 from kinetosis.agents.sb3 import AgentConfig, agent_config_from_mapping, agent_config_mapping, make_model, make_vec_env
 from kinetosis.agents.specs import scripted_controller
 from kinetosis.envs.config import ConfigError
-from kinetosis.training.imitation import demonstrate, imitate
+from kinetosis.training.imitation import demonstrate, imitate, relabel
 from kinetosis.training.train import train
 
 DEMONSTRATOR = "baseline:comfort_anchored:jerk_max=0.3"
@@ -85,3 +85,21 @@ def test_a_run_with_a_warm_start_records_it_and_its_config_round_trips(tmp_path)
     record = json.loads((tmp_path / "run" / "imitation.json").read_text())
     assert record["action_mse_after"] < record["action_mse_before"]
     assert (tmp_path / "run" / "final" / "model.zip").is_file()
+    # the clone is evaluated before the first RL step (eval.freq is far beyond the run), so best/ holds a candidate
+    evaluations = np.load(tmp_path / "run" / "eval" / "evaluations.npz")
+    assert list(evaluations["timesteps"]) == [0] and evaluations["results"].shape == (1, agent.eval.episodes)
+    assert (tmp_path / "run" / "best" / "best_model.zip").is_file()
+
+
+def test_dagger_rounds_label_the_clones_own_states_and_bring_its_actions_closer_there():
+    """Ross et al. (2011): after a round the policy has been fitted where its own errors take it, so on the drive it
+    makes itself its actions are closer to the demonstrator's than those of the plain clone (same seed and data)."""
+    plain = {"controller": DEMONSTRATOR, "timesteps": 800, "epochs": 20, "batch_size": 256}
+    errors = {}
+    for rounds in (0, 1):
+        agent, scenario, env, model, record = cloned("ppo", {**plain, "rounds": rounds})
+        assert record["demonstration_steps"] == 800 * (1 + rounds)
+        visited, labels = relabel(env, model, agent.imitate, scenario)
+        predicted, _ = model.predict(env.normalize_obs(visited), deterministic=True)
+        errors[rounds] = float(np.mean((predicted - labels) ** 2))
+    assert errors[1] < errors[0]
