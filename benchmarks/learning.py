@@ -11,8 +11,10 @@ configs' seeds, their EvalCallback 10 000 + seed), mean and 95 % interval over t
 * T3 bus, 2-year storm, speed factor + steering (``busbridge_2yr_steer``; ``ppo_busbridge``, ``sac_busbridge``): no
   lane departure or lift-off in 20 episodes; return at least the optimiser's best open-loop profile's; the worst
   occupant's lateral seat r.m.s. (Wd) >= 15 % below the speed-limit driver's at <= 5 % more travel time.
-* T1-gentle: T1's criteria on ``carroute_salter_gentle`` (the reward preset ``gentle``), PPO with a behaviour-cloning
-  warm start (``ppo_carroute_gentle``); ``--driver-family`` measures what the speed channel can express there.
+* T1-gentle: T1's criteria on ``carroute_salter_gentle`` (the reward preset ``gentle``), PPO and SAC with a
+  behaviour-cloning warm start and DAgger rounds (``ppo_carroute_gentle``, ``sac_carroute_gentle``), and T2's on
+  the routes ``choice_short_curvy`` and ``choice_long_smooth`` at the same prices; ``--driver-family`` measures what
+  the speed channel can express there.
 * For every scenario, the gap between the learned policy and the ``kinetosis optimize`` profile (same seeds).
 
 Usage (each step skips what is already done in ``--out``, so an interrupted benchmark resumes, and a larger
@@ -24,6 +26,9 @@ Usage (each step skips what is already done in ``--out``, so an interrupted benc
     python benchmarks/learning.py --report --out runs/learning    # evaluate every run, print the table
     python benchmarks/learning.py --driver-family 84 --targets T1-gentle --out runs/learning  # what the speed
                                                                    # channel can express, at gentle's prices
+    python benchmarks/learning.py --driver-family 48 --family-seed 7 --targets T1-gentle --out runs/learning \
+        --around lateral_accel_max=1.14,lateral_jerk_max=0.36,accel_max=1.0,decel_max=1.9,planning_decel=0.7,\
+jerk_max=0.3  # a local search around the family's T1-meeting driver (the demonstrator of *_carroute_gentle)
     python benchmarks/learning.py --train --report --timesteps 4096 --episodes 2 --out /tmp/tiny   # a smoke run
 
 Each training run writes ``benchmark.json`` beside its run folder with its wall-clock time and end-to-end rate
@@ -72,7 +77,9 @@ TARGETS = {
     "T1": Target({"ppo": "ppo_carroute", "sac": "sac_carroute"}, "carroute_salter",
                  generalisation=("carroute_curvy", "carroute_salter:choice_long_smooth")),
     # T1's criteria at the reward preset gentle, PPO with a behaviour-cloning warm start
-    "T1-gentle": Target({"ppo": "ppo_carroute_gentle"}, "carroute_salter_gentle"),
+    "T1-gentle": Target({"ppo": "ppo_carroute_gentle", "sac": "sac_carroute_gentle"}, "carroute_salter_gentle",
+                        generalisation=("carroute_salter_gentle:choice_short_curvy",
+                                        "carroute_salter_gentle:choice_long_smooth")),
     "T3": Target({"ppo": "ppo_busbridge", "sac": "sac_busbridge"}, "busbridge_2yr_steer"),
 }
 OPTIMIZE = {  # the optimiser's settings per scenario (the yardstick of every target and of T2)
@@ -339,18 +346,24 @@ FAMILY_RANGES = {  # the comfort driver's limits, sampled for the driver-family 
     "decel_max": (1.0, 2.0), "planning_decel": (0.6, 0.9), "jerk_max": (0.2, 0.6)}
 
 
-def driver_family(out: Path, scenario_name: str, samples: int, seed: int = 0) -> list[str]:
+def driver_family(out: Path, scenario_name: str, samples: int, seed: int = 0,
+                  around: dict[str, float] | None = None) -> list[str]:
     """What the speed_factor action space can express on a T1-like scenario: the comfort driver with its limits
-    drawn uniformly from :data:`FAMILY_RANGES`, regen first, driven through the speed channel
-    (``comfort_anchored``), each measured on the held-out seeds; every sample is kept in
-    ``out/driver_family-SCENARIO.jsonl`` (a rerun continues it). Returns the markdown rows: the comfort driver, the
-    family's best return and its best MSDV cut within T1's bounds (time <= +1 % of the comfort driver's, regen >= 95 %
-    of regen-first's)."""
+    drawn uniformly from :data:`FAMILY_RANGES` (or, given ``around``, each of those limits times a factor drawn
+    uniformly from 0.85-1.15: a local search), regen first, driven through the speed channel (``comfort_anchored``),
+    each measured on the held-out seeds; every sample is kept in ``out/driver_family-SCENARIO[-around].jsonl`` (a
+    rerun continues it). Returns the markdown rows: the family's best return, its best MSDV cut within T1's bounds
+    (time <= +1 % of the comfort driver's, regen >= 95 % of regen-first's, no failures), and its best cut at no more
+    time than the comfort driver (T1's bounds with a margin for a clone's error)."""
     scenario = scenario_named(scenario_name)
-    path = out / f"driver_family-{scenario_name.replace(':', '_')}.jsonl"
+    path = out / f"driver_family-{scenario_name.replace(':', '_')}{'-around' if around else ''}.jsonl"
     rows = [json.loads(line) for line in path.read_text().splitlines()] if path.is_file() else []
-    draws = np.random.default_rng(seed).uniform(*np.array(list(FAMILY_RANGES.values())).T,
-                                                size=(samples, len(FAMILY_RANGES)))
+    rng = np.random.default_rng(seed)
+    if around:
+        draws = np.array([around[name] for name in FAMILY_RANGES]) * rng.uniform(0.85, 1.15,
+                                                                                  size=(samples, len(FAMILY_RANGES)))
+    else:
+        draws = rng.uniform(*np.array(list(FAMILY_RANGES.values())).T, size=(samples, len(FAMILY_RANGES)))
     comfort, regen = _baseline("comfort", scenario_name, out), _baseline("regen_first", scenario_name, out)
     for draw in draws[len(rows):]:
         limits = {name: round(float(value), 2) for name, value in zip(FAMILY_RANGES, draw, strict=True)}
@@ -363,12 +376,17 @@ def driver_family(out: Path, scenario_name: str, samples: int, seed: int = 0) ->
         path.parent.mkdir(parents=True, exist_ok=True)
         atomic_write_text(path, "".join(json.dumps(row) + "\n" for row in rows))
     rows = rows[:samples]
-    within = [r for r in rows if r["time"] <= 0.01 and r["regen"] >= 0.95 and r["failures"] == 0]
-    lines = [f"| {scenario_name} ({scenario.reward_preset}), {len(rows)} drivers | return | MSDV vs comfort | time "
-             f"vs comfort | regen vs regen-first | limits |", "|---|---|---|---|---|---|"]
-    for label, row in (("best return", max(rows, key=lambda r: r["return"])),
-                       ("best MSDV cut within T1's time and regen", max(within, key=lambda r: r["msdv_cut"],
-                                                                        default=None))):
+    kept = [r for r in rows if r["regen"] >= 0.95 and r["failures"] == 0]
+    family = f"{len(rows)} drivers{' around the given one' if around else ''}"
+    lines = [f"| {scenario_name} ({scenario.reward_preset}), {family} | return | MSDV vs comfort | time vs comfort "
+             "| regen vs regen-first | limits |",
+             "|---|---|---|---|---|---|"]
+    for label, candidates in (("best return", rows),
+                              ("best MSDV cut within T1's time and regen", [r for r in kept if r["time"] <= 0.01]),
+                              ("best MSDV cut at no more time than the comfort driver", [r for r in kept
+                                                                                         if r["time"] <= 0.0])):
+        key = "return" if label == "best return" else "msdv_cut"
+        row = max(candidates, key=lambda r: r[key], default=None)
         if row is None:
             lines.append(f"| {label} | none | | | | |")
             continue
@@ -408,6 +426,9 @@ def main() -> None:
     parser.add_argument("--max-seconds", type=float, help="cap training episodes (smoke runs only)")
     parser.add_argument("--driver-family", type=int, metavar="N", help="measure N comfort-family drivers through "
                         "the speed channel on the first target's scenario (what the action space can express)")
+    parser.add_argument("--around", metavar="NAME=VALUE,...", help="with --driver-family: draw the drivers around "
+                        "this one (each of its limits, " + ", ".join(FAMILY_RANGES) + ", times 0.85-1.15)")
+    parser.add_argument("--family-seed", type=int, default=0, help="with --driver-family: the draw's seed (default 0)")
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args()
     EVAL_SEEDS[:] = range(1000, 1000 + args.episodes)
@@ -420,8 +441,19 @@ def main() -> None:
     if args.train:
         run_training(args.out, args.targets, args.algos, args.seeds, args.timesteps, args.max_seconds,
                      not args.no_progress)
+    if args.around and not args.driver_family:
+        parser.error("--around goes with --driver-family N")
     if args.driver_family:
-        print("\n".join(driver_family(args.out, TARGETS[args.targets[0]].scenario, args.driver_family)))
+        around = None
+        if args.around:
+            try:
+                around = {name: float(value) for name, value in (item.split("=") for item in args.around.split(","))}
+            except ValueError:
+                parser.error(f"--around {args.around!r}: give NAME=VALUE pairs separated by commas")
+            if set(around) != set(FAMILY_RANGES):
+                parser.error(f"--around must give each of {', '.join(FAMILY_RANGES)} once (got {', '.join(around)})")
+        print("\n".join(driver_family(args.out, TARGETS[args.targets[0]].scenario, args.driver_family,
+                                       args.family_seed, around)))
     if args.report:
         print("\n".join(report(args.out, args.targets, args.algos, args.seeds)))
 

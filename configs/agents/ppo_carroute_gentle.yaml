@@ -2,15 +2,16 @@
 # share, with a behaviour-cloning warm start (learning benchmark target T1-gentle). An rl-zoo3 hyperparameter file that
 # `kinetosis train` reads too; rl-zoo3 ignores the kinetosis section, so it trains without the warm start:
 #   kinetosis train ppo_carroute_gentle
-# As ppo_carroute (see its header), except: the demonstrator is a gentler comfort driver (lower lateral-jerk, jerk,
-# acceleration and planning-deceleration limits, regen first) asked of the env through the speed channel
-# (baseline:comfort_anchored), the best return at gentle's prices among 84 such drivers drawn in an exploratory
-# search over the ranges of `python benchmarks/learning.py --driver-family` (issue 13); 131 072 demonstration steps
-# (64 envs x 205 s, spread along the route by stagger_seconds) and 20 epochs fit the policy's mean and PPO's critic. Then a gentle fine-tune: log_std_init
-# -4 (sigma 0.018 of the action; at -2 the noise alone cost the cloned policy a third of its return, -0.166 against
-# -0.112 on the 20 held-out seeds, since a step's noise on the factor is a jerk the occupants feel) and learning
-# rate 5e-5, evaluated every 65 536 steps so that best/ keeps the clone's early models. Measured (README, learning
-# benchmark): PPO still moves away from the clone (seed 0's evaluations -0.114 at 65 k steps, -0.145 at 262 k).
+# As ppo_carroute (see its header), except: the demonstrator is a comfort driver with other limits (regen first)
+# asked of the env through the speed channel (baseline:comfort_anchored), found by a local search around the best
+# T1-meeting driver of `python benchmarks/learning.py --driver-family 84` (issue 13; computed: MSDV -18.0 % against
+# the comfort driver at -0.1 % time and 101 % of regen-first's energy on the 20 held-out seeds, -18.0 %, -0.1 %, 101 %
+# on seeds 2000-2019 too). 131 072 demonstration steps (64 envs x 205 s, spread along the route by stagger_seconds)
+# fit the policy's mean and PPO's critic over 20 epochs, then 2 DAgger rounds (the clone drives 131 072 steps, the
+# demonstrator labels them, the policy is refitted on all). The run is evaluated before its first PPO step, so best/
+# is the clone unless PPO beats it. Then a gentle fine-tune: log_std_init -4 (sigma 0.018 of the action; at -2 the
+# noise alone cost a clone a third of its return, since a step's noise on the factor is a jerk the occupants feel)
+# and learning rate 5e-5, evaluated every 65 536 steps. Measured: README, learning benchmark, T1-gentle.
 kinetosis/CarRoute-v0:
   env_kwargs: {scenario: carroute_salter_gentle}
   n_envs: 64
@@ -34,6 +35,7 @@ kinetosis:
   torch_threads: 1
   stagger_seconds: 240
   imitate:
-    controller: "baseline:comfort_anchored:lateral_accel_max=1.69,lateral_jerk_max=0.43,accel_max=0.55,decel_max=1.49,planning_decel=0.66,jerk_max=0.25,regen_share=1"
+    controller: "baseline:comfort_anchored:lateral_accel_max=1.27,lateral_jerk_max=0.38,accel_max=1.02,decel_max=1.83,planning_decel=0.68,jerk_max=0.28,regen_share=1"
     timesteps: 131072
     epochs: 20
+    rounds: 2

@@ -24,7 +24,7 @@ from kinetosis.agents.sb3 import (
 from kinetosis.envs.config import ConfigError, shipped_config
 
 SHIPPED = ("ppo_busbridge", "ppo_busbridge_quick", "ppo_carroute", "sac_carroute", "sac_busbridge",
-           "ppo_carroute_gentle")
+           "ppo_carroute_gentle", "sac_carroute_gentle")
 
 
 @pytest.mark.parametrize("name", SHIPPED)

@@ -49,7 +49,8 @@ def _quiet():
 def test_shipped_agent_configs_validate():
     expected = {"ppo_busbridge": "speed_factor+steer", "ppo_busbridge_quick": "speed_factor",
                 "sac_busbridge": "speed_factor+steer", "ppo_carroute": "speed_factor+steer+regen",
-                "sac_carroute": "speed_factor+steer+regen", "ppo_carroute_gentle": "speed_factor+steer+regen"}
+                "sac_carroute": "speed_factor+steer+regen", "ppo_carroute_gentle": "speed_factor+steer+regen",
+                "sac_carroute_gentle": "speed_factor+steer+regen"}
     for name, action_mode in expected.items():
         assert load_agent_config(name).scenario_config().action_mode == action_mode, name
 
