@@ -86,6 +86,7 @@ OPTIMIZE = {  # the optimiser's settings per scenario (the yardstick of every ta
     "carroute_salter": OptimizeSettings(knots=48, generations=200, train_seeds=(0, 1, 2, 3)),
     "busbridge_2yr_steer": OptimizeSettings(knots=40, generations=120, train_seeds=(0, 1, 2, 3)),
     "carroute_curvy": OptimizeSettings(knots=48, generations=200, train_seeds=(0, 1, 2, 3)),
+    "carroute_salter_gentle": OptimizeSettings(knots=48, generations=200, train_seeds=(0, 1, 2, 3)),
 }
 
 
@@ -167,9 +168,11 @@ def _optimised_generations(folder: Path) -> int:
     return len(history.read_text().splitlines()) - 1 if history.is_file() else 0
 
 
-def run_optimizer(out: Path, generations: int | None, progress: bool) -> None:
-    """The optimiser's profile of every scenario in :data:`OPTIMIZE` (resumed where a run stopped)."""
-    for name, settings in OPTIMIZE.items():
+def run_optimizer(out: Path, targets, generations: int | None, progress: bool) -> None:
+    """The optimiser's profile of every scenario in :data:`OPTIMIZE` that ``targets`` are judged on (resumed where a
+    run stopped)."""
+    judged = {name for target in targets for name in (TARGETS[target].scenario, *TARGETS[target].generalisation)}
+    for name, settings in ((name, settings) for name, settings in OPTIMIZE.items() if name in judged):
         if generations is not None:
             settings = settings.model_copy(update={"generations": generations})
         folder = out / "optimize" / name
@@ -437,7 +440,7 @@ def main() -> None:
     if args.prices:
         print("\n".join(prices()))
     if args.optimize:
-        run_optimizer(args.out, args.generations, not args.no_progress)
+        run_optimizer(args.out, args.targets, args.generations, not args.no_progress)
     if args.train:
         run_training(args.out, args.targets, args.algos, args.seeds, args.timesteps, args.max_seconds,
                      not args.no_progress)

@@ -60,7 +60,7 @@ def test_the_cloned_policy_acts_as_its_demonstrator_on_a_fresh_drive(algo):
 
 
 def test_cloning_is_reproducible_to_the_bit():
-    small = {"controller": DEMONSTRATOR, "timesteps": 400, "epochs": 3, "batch_size": 64}
+    small = {"controller": DEMONSTRATOR, "timesteps": 400, "epochs": 3, "batch_size": 64, "rounds": 1}
     first, second = cloned("ppo", small)[3].policy.state_dict(), cloned("ppo", small)[3].policy.state_dict()
     for name in first:
         assert torch.equal(first[name], second[name]), name
