@@ -26,9 +26,11 @@ Usage (each step skips what is already done in ``--out``, so an interrupted benc
     python benchmarks/learning.py --report --out runs/learning    # evaluate every run, print the table
     python benchmarks/learning.py --driver-family 84 --targets T1-gentle --out runs/learning  # what the speed
                                                                    # channel can express, at gentle's prices
-    python benchmarks/learning.py --driver-family 48 --family-seed 7 --targets T1-gentle --out runs/learning \
-        --around lateral_accel_max=1.14,lateral_jerk_max=0.36,accel_max=1.0,decel_max=1.9,planning_decel=0.7,\
-jerk_max=0.3  # a local search around the family's T1-meeting driver (the demonstrator of *_carroute_gentle)
+    python benchmarks/learning.py --driver-family 48 --family-seed 7 --targets T1-gentle --out runs/learning \\
+      --around lateral_accel_max=1.14,lateral_jerk_max=0.36,accel_max=1.0,decel_max=1.9,planning_decel=0.7,jerk_max=0.3
+                                      # a local search around the family's T1-meeting driver (the demonstrator
+                                      # of *_carroute_gentle)
+    python benchmarks/learning.py --optimize --train --report --targets T1-gentle --out runs/learning   # T1-gentle
     python benchmarks/learning.py --train --report --timesteps 4096 --episodes 2 --out /tmp/tiny   # a smoke run
 
 Each training run writes ``benchmark.json`` beside its run folder with its wall-clock time and end-to-end rate
