@@ -14,8 +14,8 @@ where its own errors take it. PPO's value function is fitted alongside the first
 discounted returns of the rewards the learner sees (normalised where VecNormalize normalises them; the last steps of
 a sub-env's demonstration, whose episode goes on, are counted without a bootstrap), so its first advantages are not
 those of a random critic, which would undo the cloned policy; the DAgger drives carry no demonstrator returns, so
-the later fits are of the policy only. Everything is seeded by the
-run's seed, so a run with a warm start is as reproducible as one without.
+the later fits are of the policy only. Everything is seeded by the run's seed, so a run with a warm start is as
+reproducible as one without.
 """
 
 from __future__ import annotations
