@@ -479,7 +479,7 @@ class ReseededEvalCallback(EvalCallback):
 
     def _on_training_start(self) -> None:
         super()._on_training_start()
-        if self.evaluate_at_start and self.num_timesteps == 0:
+        if self.evaluate_at_start and self.num_timesteps == 0 and not self.evaluations_timesteps:
             self.n_calls = 0  # 0 is a multiple of eval_freq: one evaluation (log, best model) of the starting policy
             self._on_step()
 

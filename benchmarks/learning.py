@@ -386,11 +386,10 @@ def driver_family(out: Path, scenario_name: str, samples: int, seed: int = 0,
     lines = [f"| {scenario_name} ({scenario.reward_preset}), {family} | return | MSDV vs comfort | time vs comfort "
              "| regen vs regen-first | limits |",
              "|---|---|---|---|---|---|"]
-    for label, candidates in (("best return", rows),
-                              ("best MSDV cut within T1's time and regen", [r for r in kept if r["time"] <= 0.01]),
-                              ("best MSDV cut at no more time than the comfort driver", [r for r in kept
-                                                                                         if r["time"] <= 0.0])):
-        key = "return" if label == "best return" else "msdv_cut"
+    for label, key, candidates in (
+            ("best return", "return", rows),
+            ("best MSDV cut within T1's time and regen", "msdv_cut", [r for r in kept if r["time"] <= 0.01]),
+            ("best MSDV cut at no more time than the comfort driver", "msdv_cut", [r for r in kept if r["time"] <= 0])):
         row = max(candidates, key=lambda r: r[key], default=None)
         if row is None:
             lines.append(f"| {label} | none | | | | |")

@@ -41,55 +41,52 @@ def demonstrate(env: VecEnv, settings: ImitationConfig, scenario: ScenarioConfig
 
     Each sub-env's episodes run on through the env's own resets (the demonstrator's rows restart with them).
     """
-    controller = scripted_controller(settings.controller, scenario)
-    if driving_scenario(controller, scenario).action_mode != scenario.action_mode:
-        raise ConfigError(f"imitate.controller {settings.controller!r} drives action mode "
-                          f"{controller.action_mode!r}, not the scenario's {scenario.action_mode!r}: a policy can "
-                          f"only clone actions of its own action space (e.g. baseline:comfort_anchored)")
-    n = env.num_envs
-    steps = math.ceil(settings.timesteps / n)
-    normalized = isinstance(env, VecNormalize)
-    observation = env.reset()
-    controller.reset(n)
-    observations, actions, rewards, dones = [], [], [], []
-    for _ in tqdm(range(steps), desc="demonstration", unit="step", disable=not progress):
-        raw = env.get_original_obs() if normalized else observation
-        action = controller.act(raw)
-        observations.append(np.array(raw, dtype=np.float32))
-        actions.append(action)
-        observation, reward, done, _ = env.step(action)
-        rewards.append(reward)
-        dones.append(done)
-        if done.any():
-            controller.reset(n, mask=done)
-    returns = np.zeros((steps, n))
+    observations, actions, rewards, dones = _drive(env, settings, scenario, None, progress)
+    returns = np.zeros(rewards.shape)
     if gamma is not None:
-        following = np.zeros(n)
-        for t in range(steps - 1, -1, -1):  # G_t = r_t + γ G_{t+1}, restarting where an episode ended
+        following = np.zeros(env.num_envs)
+        for t in range(len(rewards) - 1, -1, -1):  # G_t = r_t + γ G_{t+1}, restarting where an episode ended
             following = rewards[t] + gamma * np.where(dones[t], 0.0, following)
             returns[t] = following
-    return np.concatenate(observations), np.concatenate(actions), returns.reshape(-1)
+    return observations, actions, returns.reshape(-1)
 
 
 def relabel(env: VecEnv, model: BaseAlgorithm, settings: ImitationConfig, scenario: ScenarioConfig,
             progress: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Drive ``env`` with ``model``'s deterministic policy for ``settings.timesteps`` steps; returns the raw
     observations it visited (S, D) and the demonstrator's actions there (S, A), the demonstrator riding along."""
+    observations, labels, _, _ = _drive(env, settings, scenario, model, progress)
+    return observations, labels
+
+
+def _drive(env: VecEnv, settings: ImitationConfig, scenario: ScenarioConfig, model: BaseAlgorithm | None,
+           progress: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``settings.timesteps`` steps of ``env`` (all sub-envs together) driven by ``model``'s deterministic policy, or
+    by the demonstrator where ``model`` is None, the demonstrator labelling every step: the raw observations (S, D)
+    and its actions (S, A), step-major, and the rewards and dones (T, N)."""
     controller = scripted_controller(settings.controller, scenario)
+    if driving_scenario(controller, scenario).action_mode != scenario.action_mode:
+        raise ConfigError(f"imitate.controller {settings.controller!r} drives action mode "
+                          f"{controller.action_mode!r}, not the scenario's {scenario.action_mode!r}: a policy can "
+                          f"only clone actions of its own action space (e.g. baseline:comfort_anchored)")
     n = env.num_envs
     normalized = isinstance(env, VecNormalize)
     observation = env.reset()
     controller.reset(n)
-    observations, labels = [], []
-    for _ in tqdm(range(math.ceil(settings.timesteps / n)), desc="DAgger drive", unit="step", disable=not progress):
+    observations, labels, rewards, dones = [], [], [], []
+    for _ in tqdm(range(math.ceil(settings.timesteps / n)), desc="demonstration" if model is None else "DAgger drive",
+                  unit="step", disable=not progress):
         raw = env.get_original_obs() if normalized else observation
+        label = controller.act(raw)
         observations.append(np.array(raw, dtype=np.float32))
-        labels.append(controller.act(raw))
-        action, _ = model.predict(observation, deterministic=True)
-        observation, _, done, _ = env.step(action)
+        labels.append(label)
+        action = label if model is None else model.predict(observation, deterministic=True)[0]
+        observation, reward, done, _ = env.step(action)
+        rewards.append(reward)
+        dones.append(done)
         if done.any():
             controller.reset(n, mask=done)
-    return np.concatenate(observations), np.concatenate(labels)
+    return np.concatenate(observations), np.concatenate(labels), np.array(rewards), np.array(dones)
 
 
 def _deterministic_action(model: BaseAlgorithm, observation: torch.Tensor) -> torch.Tensor:
