@@ -1,9 +1,9 @@
 """``kinetosis quickstart``: train PPO briefly on BusBridge, evaluate it beside the speed-limit driver, report.
 
-It trains ``configs/agents/ppo_busbridge_quick.yaml`` (PPO on 16 native envs, about a minute on 2 cores; the bus
-in the 1-year storm, 120-s episodes: the approach and the start of the floating bridge), then evaluates the
-trained policy and ``baseline:speed_limit`` on the same scenario and episodes, and writes the run folder
-and the ISO 2631-1 evaluation report. It prints where both are.
+It trains ``configs/agents/ppo_busbridge_quick.yaml`` (PPO on 16 native envs from a DAgger clone of the comfort
+driver, about a minute on 2 cores; the bus in the 1-year storm, 120-s episodes: the approach and the start of the
+floating bridge), then evaluates the trained policy and ``baseline:speed_limit`` on the same scenario and episodes,
+and writes the run folder and the ISO 2631-1 evaluation report. It prints where both are.
 """
 
 from __future__ import annotations

@@ -52,6 +52,7 @@ def test_rllib_ppo_trains_checkpoints_and_records_its_versions(rllib_run):
     assert settings["ray"] == ray.__version__ and settings["gymnasium"] == gymnasium.__version__
     assert settings["shards"] == 2 and settings["envs_per_runner"] == 4
     assert any("VecNormalize" in note for note in settings["left_out"])
+    assert any(note.startswith("imitate (baseline:comfort_anchored)") for note in settings["left_out"])
     rows = (run_dir / "progress.csv").read_text().splitlines()
     assert rows[0] == "timesteps,episode_return_mean,seconds" and len(rows) == 3  # two iterations of 512
     assert [int(row.split(",")[0]) for row in rows[1:]] == [512, 1024]
