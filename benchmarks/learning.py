@@ -15,6 +15,8 @@ configs' seeds, their EvalCallback 10 000 + seed), mean and 95 % interval over t
   behaviour-cloning warm start and DAgger rounds (``ppo_carroute_gentle``, ``sac_carroute_gentle``), and T2's on
   the routes ``choice_short_curvy`` and ``choice_long_smooth`` at the same prices; ``--driver-family`` measures what
   the speed channel can express there.
+* T1-dagger: T1 and T2 as above (``carroute_salter``, ``balanced``), PPO and SAC from the DAgger clone of
+  T1-gentle's demonstrator (``ppo_carroute_dagger``, ``sac_carroute_dagger``).
 * For every scenario, the gap between the learned policy and the ``kinetosis optimize`` profile (same seeds).
 
 Usage (each step skips what is already done in ``--out``, so an interrupted benchmark resumes, and a larger
@@ -31,6 +33,10 @@ Usage (each step skips what is already done in ``--out``, so an interrupted benc
                                       # a local search around the family's T1-meeting driver (the demonstrator
                                       # of *_carroute_gentle)
     python benchmarks/learning.py --optimize --train --report --targets T1-gentle --out runs/learning   # T1-gentle
+    python benchmarks/learning.py --optimize --train --report --targets T1-dagger --out runs/learning   # T1-dagger
+    python benchmarks/learning.py --driver-family 84 --targets T1-gentle --family-generalisation --out runs/learning
+                                      # T2 for the drivers T1 could be cloned from
+    python benchmarks/learning.py --t3-sources --out runs/learning   # where T3's lateral seat r.m.s. comes from
     python benchmarks/learning.py --train --report --timesteps 4096 --episodes 2 --out /tmp/tiny   # a smoke run
 
 Each training run writes ``benchmark.json`` beside its run folder with its wall-clock time and end-to-end rate
@@ -82,6 +88,9 @@ TARGETS = {
     "T1-gentle": Target({"ppo": "ppo_carroute_gentle", "sac": "sac_carroute_gentle"}, "carroute_salter_gentle",
                         generalisation=("carroute_salter_gentle:choice_short_curvy",
                                         "carroute_salter_gentle:choice_long_smooth")),
+    # T1 itself (balanced), PPO and SAC from the DAgger clone of T1-gentle's demonstrator
+    "T1-dagger": Target({"ppo": "ppo_carroute_dagger", "sac": "sac_carroute_dagger"}, "carroute_salter",
+                        generalisation=("carroute_curvy", "carroute_salter:choice_long_smooth")),
     "T3": Target({"ppo": "ppo_busbridge", "sac": "sac_busbridge"}, "busbridge_2yr_steer"),
 }
 OPTIMIZE = {  # the optimiser's settings per scenario (the yardstick of every target and of T2)
@@ -300,7 +309,7 @@ def report(out: Path, targets, algos, seeds) -> list[str]:
                 failures = sum(int(np.isin(m["reason"], FAILURES).sum()) for m in learned.values())
                 met = (_interval(msdv_cut)[0] >= 0.15 and _interval(time_ratio)[0] <= 0.01
                        and _interval(recovered)[0] >= 0.95 and failures == 0)
-                rows.append(f"| T1 {target.scenario} | {algo} | {seeds_text} | {training} | MSDV "
+                rows.append(f"| {target_name} {target.scenario} | {algo} | {seeds_text} | {training} | MSDV "
                             f"{_pct(msdv_cut)} vs comfort ({comfort['msdv'].mean():.2f} m/s^1.5; target <= -15 %), "
                             f"time {_pct(time_ratio, sign=True)} (<= +1 %), regen {_pct(recovered, plain=True)} of "
                             f"regen-first (>= 95 %), failures {failures} | {gap} | {'met' if met else 'not met'} |")
@@ -314,7 +323,7 @@ def report(out: Path, targets, algos, seeds) -> list[str]:
                     gaps = ([(m["return"].mean() - optimized["return"].mean()) / abs(optimized["return"].mean())
                              for m in scores.values()] if optimized is not None else [])
                     met = _interval(msdv_cut)[0] > 0 and _interval(time_ratio)[0] <= 0
-                    rows.append(f"| T2 {name} | {algo} (T1 policy) | {seeds_text} | (T1's) | MSDV "
+                    rows.append(f"| T2 {name} | {algo} ({target_name} policy) | {seeds_text} | (T1's) | MSDV "
                                 f"{_pct(msdv_cut)} vs comfort, time {_pct(time_ratio, sign=True)} (target: MSDV below, "
                                 f"time not above) | {f'{100 * _interval(gaps)[0]:+.1f} %' if gaps else 'no profile'} "
                                 f"| {'met' if met else 'not met'} |")
@@ -351,6 +360,16 @@ FAMILY_RANGES = {  # the comfort driver's limits, sampled for the driver-family 
     "decel_max": (1.0, 2.0), "planning_decel": (0.6, 0.9), "jerk_max": (0.2, 0.6)}
 
 
+def _family_path(out: Path, scenario_name: str, around) -> Path:
+    """Where a driver family's samples are kept (``-around``: a local search's)."""
+    return out / f"driver_family-{scenario_name.replace(':', '_')}{'-around' if around else ''}.jsonl"
+
+
+def _jsonl(path: Path) -> list[dict]:
+    """The rows of a JSON-lines file (none where it does not exist)."""
+    return [json.loads(line) for line in path.read_text().splitlines()] if path.is_file() else []
+
+
 def driver_family(out: Path, scenario_name: str, samples: int, seed: int = 0,
                   around: dict[str, float] | None = None) -> list[str]:
     """What the speed_factor action space can express on a T1-like scenario: the comfort driver with its limits
@@ -361,8 +380,8 @@ def driver_family(out: Path, scenario_name: str, samples: int, seed: int = 0,
     (time <= +1 % of the comfort driver's, regen >= 95 % of regen-first's, no failures), and its best cut at no more
     time than the comfort driver (T1's bounds with a margin for a clone's error)."""
     scenario = scenario_named(scenario_name)
-    path = out / f"driver_family-{scenario_name.replace(':', '_')}{'-around' if around else ''}.jsonl"
-    rows = [json.loads(line) for line in path.read_text().splitlines()] if path.is_file() else []
+    path = _family_path(out, scenario_name, around)
+    rows = _jsonl(path)
     rng = np.random.default_rng(seed)
     if around:
         draws = np.array([around[name] for name in FAMILY_RANGES]) * rng.uniform(0.85, 1.15,
@@ -400,6 +419,84 @@ def driver_family(out: Path, scenario_name: str, samples: int, seed: int = 0,
     return lines
 
 
+def family_generalisation(out: Path, target_name: str, samples: int, around) -> list[str]:
+    """T2 for the drivers T1's policies could be cloned from: every driver of the ``--driver-family`` draw within
+    T1's time (<= +1 %) and regen (>= 95 %) bounds, with no failures, measured on the target's generalisation routes
+    (MSDV and time against the comfort driver there; T2 asks for less MSDV at no more time); and the comfort driver
+    itself through the speed channel at the scenario's speed_factor_min and at 0.5, which shows what the channel's
+    range costs on each route. Measurements are kept in ``out/driver_family-SCENARIO[-around]-generalisation.jsonl``.
+    Returns the markdown rows."""
+    target = TARGETS[target_name]
+    family = _jsonl(_family_path(out, target.scenario, around))[:samples]
+    kept = [r for r in family if r["time"] <= 0.01 and r["regen"] >= 0.95 and r["failures"] == 0]
+    path = out / f"{_family_path(out, target.scenario, around).stem}-generalisation.jsonl"
+    measured = {(row["route"], tuple(row[name] for name in FAMILY_RANGES)): row for row in _jsonl(path)}
+    lines = [f"| {target.scenario}'s family of {len(family)}{' around the given driver' if around else ''}, on "
+             f"route | driver | MSDV vs comfort | time vs comfort | T2 (MSDV below, time not above) |",
+             "|---|---|---|---|---|"]
+    meets_everywhere = {tuple(r[name] for name in FAMILY_RANGES) for r in kept}
+    for route in target.generalisation:
+        scenario = scenario_named(route)
+        comfort = _baseline("comfort", route, out)
+
+        def versus(result, row_label, route=route, comfort=comfort):
+            cut = 1 - result["msdv"].mean() / comfort["msdv"].mean()
+            slower = result["travel_time"].mean() / comfort["travel_time"].mean() - 1
+            lines.append(f"| {route} | {row_label} | {-100 * cut:+.1f} % | {100 * slower:+.1f} % | "
+                         f"{'met' if cut > 0 and slower <= 0 else 'not met'} |")
+
+        for lowest in (scenario.speed_factor_min, 0.5):
+            ranged = build_scenario(scenario, scenario, speed_factor_min=lowest)
+            versus(measure(make_baseline("comfort_anchored", ranged), ranged),
+                   f"`comfort_anchored`, speed_factor_min {lowest:g}")
+        for row in kept:
+            key = (route, tuple(row[name] for name in FAMILY_RANGES))
+            if key not in measured:
+                limits = {name: row[name] for name in FAMILY_RANGES}
+                result = measure(make_baseline("comfort_anchored", scenario, regen_share=1.0, **limits), scenario)
+                measured[key] = {"route": route, **limits,
+                                 "msdv_cut": 1 - result["msdv"].mean() / comfort["msdv"].mean(),
+                                 "time": result["travel_time"].mean() / comfort["travel_time"].mean() - 1,
+                                 "failures": int(np.isin(result["reason"], FAILURES).sum())}
+                atomic_write_text(path, "".join(json.dumps(value) + "\n" for value in measured.values()))
+        here = [measured[(route, tuple(r[name] for name in FAMILY_RANGES))] for r in kept]
+        met = [r for r in here if r["msdv_cut"] > 0 and r["time"] <= 0 and r["failures"] == 0]
+        meets_everywhere &= {tuple(r[name] for name in FAMILY_RANGES) for r in met}
+        cuts = [100 * r["msdv_cut"] for r in here]
+        lines.append(f"| {route} | the {len(kept)} family drivers within T1's time and regen | "
+                     f"{-max(cuts, default=0):+.1f} … {-min(cuts, default=0):+.1f} % | "
+                     f"{100 * min((r['time'] for r in here), default=0):+.1f} … "
+                     f"{100 * max((r['time'] for r in here), default=0):+.1f} % | {len(met)} met |")
+    with_t1 = [r for r in kept if tuple(r[name] for name in FAMILY_RANGES) in meets_everywhere
+               and r["msdv_cut"] >= 0.15]
+    lines.append(f"| every route | drivers meeting T2 on all of them | {len(meets_everywhere)} | | of those, also T1's "
+                 f"-15 % MSDV: {len(with_t1)} |")
+    return lines
+
+
+def lateral_sources(out: Path) -> list[str]:
+    """Where T3's lateral seat r.m.s. comes from: the speed-limit driver on T3's scenario with each excitation
+    switched off in turn (wind, bridge-deck motion, road roughness at class A), on the held-out seeds (cached in
+    ``out/eval``). Returns the markdown rows."""
+    name = TARGETS["T3"].scenario
+    scenario = scenario_named(name)
+    rows = [f"| {name}, baseline `speed_limit` | lateral seat r.m.s. (Wd) m/s² | vs all inputs | time s |",
+            "|---|---|---|---|"]
+    reference = None
+    for label, changes in (("all inputs", {}), ("no wind", {"wind": False}), ("no deck motion", {"deck_motion": False}),
+                           ("road class A", {"road_class": "A"}), ("no wind, no deck motion",
+                                                                   {"wind": False, "deck_motion": False})):
+        changed = build_scenario(scenario, scenario, **changes)
+        key = "-".join(f"{field}={value}" for field, value in changes.items()) or "all"
+        result = _cached(out / "eval" / f"sources-{name}-{key}.json",
+                         lambda changed=changed: measure(make_baseline("speed_limit", changed), changed))
+        lateral = result["lateral_rms"].mean()
+        reference = lateral if reference is None else reference
+        rows.append(f"| {label} | {lateral:.4f} | {100 * (lateral / reference - 1):+.1f} % | "
+                    f"{result['travel_time'].mean():.1f} |")
+    return rows
+
+
 def prices() -> list[str]:
     """Each preset's exchange rate on each shipped preset scenario (a 30 % MSDV cut in seconds and in travel time)."""
     rows = ["| scenario | T_ref s | MSDV_ref m/s^1.5 | preset | 30 % MSDV cut worth |", "|---|---|---|---|---|"]
@@ -433,11 +530,15 @@ def main() -> None:
     parser.add_argument("--around", metavar="NAME=VALUE,...", help="with --driver-family: draw the drivers around "
                         "this one (each of its limits, " + ", ".join(FAMILY_RANGES) + ", times 0.85-1.15)")
     parser.add_argument("--family-seed", type=int, default=0, help="with --driver-family: the draw's seed (default 0)")
+    parser.add_argument("--family-generalisation", action="store_true", help="with --driver-family: also measure "
+                        "the drivers within T1's time and regen bounds on the target's T2 routes")
+    parser.add_argument("--t3-sources", action="store_true", help="T3's lateral seat r.m.s. with each excitation "
+                        "off in turn (speed-limit driver)")
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args()
     EVAL_SEEDS[:] = range(1000, 1000 + args.episodes)
-    if not (args.prices or args.optimize or args.train or args.report or args.driver_family):
-        parser.error("give at least one of --prices, --optimize, --train, --report, --driver-family")
+    if not (args.prices or args.optimize or args.train or args.report or args.driver_family or args.t3_sources):
+        parser.error("give at least one of --prices, --optimize, --train, --report, --driver-family, --t3-sources")
     if args.prices:
         print("\n".join(prices()))
     if args.optimize:
@@ -445,8 +546,8 @@ def main() -> None:
     if args.train:
         run_training(args.out, args.targets, args.algos, args.seeds, args.timesteps, args.max_seconds,
                      not args.no_progress)
-    if args.around and not args.driver_family:
-        parser.error("--around goes with --driver-family N")
+    if (args.around or args.family_generalisation) and not args.driver_family:
+        parser.error("--around and --family-generalisation go with --driver-family N")
     if args.driver_family:
         around = None
         if args.around:
@@ -458,6 +559,10 @@ def main() -> None:
                 parser.error(f"--around must give each of {', '.join(FAMILY_RANGES)} once (got {', '.join(around)})")
         print("\n".join(driver_family(args.out, TARGETS[args.targets[0]].scenario, args.driver_family,
                                        args.family_seed, around)))
+        if args.family_generalisation:
+            print("\n".join(family_generalisation(args.out, args.targets[0], args.driver_family, around)))
+    if args.t3_sources:
+        print("\n".join(lateral_sources(args.out)))
     if args.report:
         print("\n".join(report(args.out, args.targets, args.algos, args.seeds)))
 

@@ -24,7 +24,12 @@ from kinetosis.agents.sb3 import (
 from kinetosis.envs.config import ConfigError, shipped_config
 
 SHIPPED = ("ppo_busbridge", "ppo_busbridge_quick", "ppo_carroute", "sac_carroute", "sac_busbridge",
-           "ppo_carroute_gentle", "sac_carroute_gentle")
+           "ppo_carroute_gentle", "sac_carroute_gentle", "ppo_carroute_dagger", "sac_carroute_dagger")
+
+
+def test_every_shipped_config_is_checked_here():
+    folder = shipped_config("agents", "ppo_carroute.yaml").parent
+    assert {path.stem for path in folder.glob("*.yaml")} - {"baselines"} == set(SHIPPED)  # baselines: controllers
 
 
 @pytest.mark.parametrize("name", SHIPPED)
