@@ -419,6 +419,11 @@ def driver_family(out: Path, scenario_name: str, samples: int, seed: int = 0,
     return lines
 
 
+def _limits_key(row: dict) -> tuple[float, ...]:
+    """A family driver's limits, in FAMILY_RANGES's order (what identifies it across files)."""
+    return tuple(row[name] for name in FAMILY_RANGES)
+
+
 def family_generalisation(out: Path, target_name: str, samples: int, around) -> list[str]:
     """T2 for the drivers T1's policies could be cloned from: every driver of the ``--driver-family`` draw within
     T1's time (<= +1 %) and regen (>= 95 %) bounds, with no failures, measured on the target's generalisation routes
@@ -430,11 +435,11 @@ def family_generalisation(out: Path, target_name: str, samples: int, around) -> 
     family = _jsonl(_family_path(out, target.scenario, around))[:samples]
     kept = [r for r in family if r["time"] <= 0.01 and r["regen"] >= 0.95 and r["failures"] == 0]
     path = out / f"{_family_path(out, target.scenario, around).stem}-generalisation.jsonl"
-    measured = {(row["route"], tuple(row[name] for name in FAMILY_RANGES)): row for row in _jsonl(path)}
+    measured = {(row["route"], _limits_key(row)): row for row in _jsonl(path)}
     lines = [f"| {target.scenario}'s family of {len(family)}{' around the given driver' if around else ''}, on "
              f"route | driver | MSDV vs comfort | time vs comfort | T2 (MSDV below, time not above) |",
              "|---|---|---|---|---|"]
-    meets_everywhere = {tuple(r[name] for name in FAMILY_RANGES) for r in kept}
+    meets_everywhere = {_limits_key(r) for r in kept}
     for route in target.generalisation:
         scenario = scenario_named(route)
         comfort = _baseline("comfort", route, out)
@@ -450,7 +455,7 @@ def family_generalisation(out: Path, target_name: str, samples: int, around) -> 
             versus(measure(make_baseline("comfort_anchored", ranged), ranged),
                    f"`comfort_anchored`, speed_factor_min {lowest:g}")
         for row in kept:
-            key = (route, tuple(row[name] for name in FAMILY_RANGES))
+            key = (route, _limits_key(row))
             if key not in measured:
                 limits = {name: row[name] for name in FAMILY_RANGES}
                 result = measure(make_baseline("comfort_anchored", scenario, regen_share=1.0, **limits), scenario)
@@ -459,15 +464,15 @@ def family_generalisation(out: Path, target_name: str, samples: int, around) -> 
                                  "time": result["travel_time"].mean() / comfort["travel_time"].mean() - 1,
                                  "failures": int(np.isin(result["reason"], FAILURES).sum())}
                 atomic_write_text(path, "".join(json.dumps(value) + "\n" for value in measured.values()))
-        here = [measured[(route, tuple(r[name] for name in FAMILY_RANGES))] for r in kept]
+        here = [measured[(route, _limits_key(r))] for r in kept]
         met = [r for r in here if r["msdv_cut"] > 0 and r["time"] <= 0 and r["failures"] == 0]
-        meets_everywhere &= {tuple(r[name] for name in FAMILY_RANGES) for r in met}
+        meets_everywhere &= {_limits_key(r) for r in met}
         cuts = [100 * r["msdv_cut"] for r in here]
         lines.append(f"| {route} | the {len(kept)} family drivers within T1's time and regen | "
                      f"{-max(cuts, default=0):+.1f} … {-min(cuts, default=0):+.1f} % | "
                      f"{100 * min((r['time'] for r in here), default=0):+.1f} … "
                      f"{100 * max((r['time'] for r in here), default=0):+.1f} % | {len(met)} met |")
-    with_t1 = [r for r in kept if tuple(r[name] for name in FAMILY_RANGES) in meets_everywhere
+    with_t1 = [r for r in kept if _limits_key(r) in meets_everywhere
                and r["msdv_cut"] >= 0.15]
     lines.append(f"| every route | drivers meeting T2 on all of them | {len(meets_everywhere)} | | of those, also T1's "
                  f"-15 % MSDV: {len(with_t1)} |")
