@@ -38,7 +38,11 @@ def test_route_query_equals_the_numpy_reference_for_any_shape(name, fractions, r
     route = load_route(name)
     s = np.tile(np.array(fractions) * route.length, (rows, 1))
     assert_samples_identical(route.query(s), route.query_numpy(s))
-    assert_samples_identical(route.query(s[0, 0]), route.query_numpy(s[0, 0]))  # 0-d in, 0-d out
+    # 0-d in, 0-d out, with the one-element query's values: numpy's scalar sin/cos can differ from its array loops
+    # by an ulp (urban_loop at 0.18647947366425463 of its length: x ...832 for arrays, ...834 for a scalar)
+    single = route.query_numpy(s[0, :1])
+    expected = RouteSample(**{field: getattr(single, field).reshape(()) for field in RouteSample.__dataclass_fields__})
+    assert_samples_identical(route.query(s[0, 0]), expected)
 
 
 def test_route_query_passes_nan_through_as_the_reference_does():
