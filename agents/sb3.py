@@ -22,6 +22,7 @@ hyperparameter file that ``kinetosis train`` reads too, so one file serves both:
       torch_threads: 1                 # rl-zoo3: --num-threads
       stagger_seconds: 240             # spread the training episodes along the route first (rl-zoo3: none)
       imitate: {controller: "baseline:comfort_anchored", timesteps: 131072}   # optional warm start (rl-zoo3: none)
+      train_routes: [salter_provocation, urban_loop]   # optional: train on these routes too (rl-zoo3: none)
 
 ``env_kwargs`` holds the ``scenario`` (``configs/scenarios/NAME.yaml`` or a path) and any ``ScenarioConfig``
 field to override. ``policy_kwargs`` is a mapping, or rl-zoo3's Python form
@@ -38,6 +39,7 @@ from __future__ import annotations
 import ast
 import copy
 import os
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Literal
 
@@ -49,8 +51,8 @@ from kinetosis.envs.config import ConfigError, FrozenModel, read_yaml, resolve_c
 from kinetosis.envs.drive import ScenarioConfig
 from kinetosis.envs.drive_env import build_scenario
 from kinetosis.envs.reward import REWARD_TERM_UNITS, REWARD_TERMS, RewardWeights
-from kinetosis.envs.sb3_vec_env import DriveSB3VecEnv, ShardedDriveSB3VecEnv
-from pydantic import Field, NonNegativeFloat, PositiveFloat, PositiveInt
+from kinetosis.envs.sb3_vec_env import DriveSB3VecEnv, RouteMixSB3VecEnv, ShardedDriveSB3VecEnv
+from pydantic import Field, NonNegativeFloat, PositiveFloat, PositiveInt, model_validator
 from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback, EvalCallback
@@ -186,6 +188,21 @@ class AgentConfig(FrozenModel):
                                        "leaves the cores to the simulation)")
     imitate: ImitationConfig | None = Field(None, description="clone a scripted controller's actions into the policy "
                                             "before the RL run (a new run only; rl-zoo3 ignores it)")
+    train_routes: list[str] = Field(default_factory=list, description="training env only: more routes (configs/routes) "
+                                    "besides the scenario's own, the n_envs split evenly over all of them (the own "
+                                    "route first); each route's reward reference is its own speed-limit drive. "
+                                    "Evaluation stays on the scenario's route")
+
+    @model_validator(mode="after")
+    def _routes_fit(self) -> AgentConfig:
+        if len(set(self.train_routes)) != len(self.train_routes):
+            raise ValueError(f"train_routes {self.train_routes} names a route twice")
+        if self.train_routes and self.shards is not None:
+            raise ValueError("train_routes and shards cannot be combined (each route is its own batch)")
+        if self.n_envs < 1 + len(self.train_routes):
+            raise ValueError(f"n_envs {self.n_envs} is fewer than the {1 + len(self.train_routes)} training routes "
+                             f"(the scenario's and train_routes)")
+        return self
 
     def typed_hyperparameters(self, where: str = "hyperparameters") -> PPOHyperparameters | SACHyperparameters:
         """The hyperparameters validated against the algorithm's model (typos name their field)."""
@@ -210,6 +227,7 @@ class KinetosisSection(FrozenModel):
     stagger_seconds: NonNegativeFloat = Field(0.0, description="AgentConfig.stagger_seconds (rl-zoo3 has none)")
     shards: PositiveInt | None = Field(None, description="AgentConfig.shards (rl-zoo3 has none)")
     imitate: ImitationConfig | None = Field(None, description="AgentConfig.imitate (rl-zoo3 has none)")
+    train_routes: list[str] = Field(default_factory=list, description="AgentConfig.train_routes (rl-zoo3 has none)")
 
 
 ZOO_SECTION_KEYS = ("env_kwargs", "n_envs", "n_timesteps", "policy", "policy_kwargs", "normalize")
@@ -291,6 +309,7 @@ def agent_config_from_mapping(document: Any, where: str) -> AgentConfig:
         "policy_kwargs": policy_kwargs, "normalize": normalize, "hyperparameters": hyperparameters,
         "eval": extra.eval, "checkpoint_freq": extra.checkpoint_freq, "torch_threads": extra.torch_threads,
         "stagger_seconds": extra.stagger_seconds, "shards": extra.shards, "imitate": extra.imitate,
+        "train_routes": extra.train_routes,
     }, f"{where}: {env_id}")
     config.typed_hyperparameters(f"{where}: {env_id}")
     return config
@@ -317,7 +336,8 @@ def agent_config_mapping(config: AgentConfig) -> dict[str, Any]:
         "algo": config.algo, "seed": config.seed, "eval": config.eval.model_dump(),
         "checkpoint_freq": config.checkpoint_freq, "torch_threads": config.torch_threads,
         "stagger_seconds": config.stagger_seconds, **({"shards": config.shards} if config.shards else {}),
-        **({"imitate": config.imitate.model_dump()} if config.imitate is not None else {})}}
+        **({"imitate": config.imitate.model_dump()} if config.imitate is not None else {}),
+        **({"train_routes": list(config.train_routes)} if config.train_routes else {})}}
 
 
 def load_agent_config(name_or_path: str | Path) -> AgentConfig:
@@ -327,16 +347,29 @@ def load_agent_config(name_or_path: str | Path) -> AgentConfig:
 
 
 def make_vec_env(config: AgentConfig, scenario: ScenarioConfig, n_envs: int, seed: int,
-                 normalize_training: bool = True, stagger: bool = False, shards: int | None = None) -> VecEnv:
+                 normalize_training: bool = True, stagger: bool = False, shards: int | None = None,
+                 routes: Sequence[str] = ()) -> VecEnv:
     """The batched drive env for SB3: ``DriveSB3VecEnv`` → ``VecMonitor`` → ``VecNormalize`` (if configured).
 
     ``stagger`` applies the config's ``stagger_seconds`` (the training env; never an evaluation env). With
-    ``shards`` = K the batch runs in K worker processes (``ShardedDriveSB3VecEnv``, the same bits).
+    ``shards`` = K the batch runs in K worker processes (``ShardedDriveSB3VecEnv``, the same bits). With ``routes``
+    (the training env's ``train_routes``) the N envs are split evenly over the scenario's route and these, each
+    route one batch (``RouteMixSB3VecEnv``; env i still seeded ``seed + i``).
     """
     stagger_steps = round(config.stagger_seconds / scenario.policy_dt) if stagger else 0
-    batch = (DriveSB3VecEnv(scenario, n_envs, seed=seed, env_id=config.env, stagger_steps=stagger_steps)
-             if shards is None else
-             ShardedDriveSB3VecEnv(scenario, n_envs, shards, seed=seed, stagger_steps=stagger_steps))
+    if routes:
+        from kinetosis.agents.search import on_route
+
+        scenarios = [scenario, *(on_route(scenario, route) for route in routes)]
+        sizes = [len(rows) for rows in np.array_split(np.arange(n_envs), len(scenarios))]
+        starts = np.cumsum([0, *sizes[:-1]])
+        batch = RouteMixSB3VecEnv([DriveSB3VecEnv(part, size, seed=seed + int(start), env_id=config.env,
+                                                  stagger_steps=stagger_steps)
+                                   for part, size, start in zip(scenarios, sizes, starts, strict=True)])
+    elif shards is None:
+        batch = DriveSB3VecEnv(scenario, n_envs, seed=seed, env_id=config.env, stagger_steps=stagger_steps)
+    else:
+        batch = ShardedDriveSB3VecEnv(scenario, n_envs, shards, seed=seed, stagger_steps=stagger_steps)
     env: VecEnv = VecMonitor(batch)
     if config.normalize is not None:
         hyper = config.typed_hyperparameters()

@@ -16,7 +16,7 @@ import gymnasium as gym
 import numpy as np
 from kinetosis.agents.controllers import Controller, driving_scenario, make_baseline
 from kinetosis.envs.drive import ScenarioConfig
-from kinetosis.envs.drive_env import DriveVectorEnv
+from kinetosis.envs.drive_env import DriveVectorEnv, build_scenario
 from kinetosis.envs.reward import RewardReference, RewardWeights
 from tqdm.auto import tqdm
 
@@ -291,3 +291,15 @@ def reward_reference(scenario: ScenarioConfig, seeds: Sequence[int] = tuple(rang
     return RewardReference(travel_time=float(episodes.travel_time.mean()), distance=route_length(scenario),
                            msdv_squared=float(episodes.reward_terms["msdv"].mean()),
                            comfort_dose=float(episodes.reward_terms["comfort"].mean()))
+
+
+def on_route(scenario: ScenarioConfig, route: str) -> ScenarioConfig:
+    """``scenario`` on another route (``configs/routes`` name or path); where it prices its reward with a preset,
+    the preset's reference drive is measured on that route (:func:`reward_reference`), so a second there is worth
+    what it is worth on the scenario's own route relative to its reference. The reference drives the whole route
+    (its episodes may take up to an hour), whatever ``max_episode_seconds`` caps the scenario's own episodes at."""
+    moved = build_scenario(scenario, scenario, route=route)
+    if moved.reward_preset is not None:
+        whole = moved.model_copy(update={"max_episode_seconds": max(moved.max_episode_seconds, 3600.0)})
+        moved = moved.model_copy(update={"reward_reference": reward_reference(whole)})
+    return moved

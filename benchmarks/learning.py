@@ -17,6 +17,7 @@ configs' seeds, their EvalCallback 10 000 + seed), mean and 95 % interval over t
   the speed channel can express there.
 * T1-dagger: T1 and T2 as above (``carroute_salter``, ``balanced``), PPO and SAC from the DAgger clone of
   T1-gentle's demonstrator (``ppo_carroute_dagger``, ``sac_carroute_dagger``).
+* T1-routes: T1-dagger's PPO trained on four more routes besides T1's, none of T2's (``ppo_carroute_routes``).
 * For every scenario, the gap between the learned policy and the ``kinetosis optimize`` profile (same seeds).
 
 Usage (each step skips what is already done in ``--out``, so an interrupted benchmark resumes, and a larger
@@ -91,6 +92,9 @@ TARGETS = {
     # T1 itself (balanced), PPO and SAC from the DAgger clone of T1-gentle's demonstrator
     "T1-dagger": Target({"ppo": "ppo_carroute_dagger", "sac": "sac_carroute_dagger"}, "carroute_salter",
                         generalisation=("carroute_curvy", "carroute_salter:choice_long_smooth")),
+    # T1-dagger's PPO trained on four more routes (none of T2's): does the clone then generalise?
+    "T1-routes": Target({"ppo": "ppo_carroute_routes"}, "carroute_salter",
+                        generalisation=("carroute_curvy", "carroute_salter:choice_long_smooth")),
     "T3": Target({"ppo": "ppo_busbridge", "sac": "sac_busbridge"}, "busbridge_2yr_steer"),
 }
 OPTIMIZE = {  # the optimiser's settings per scenario (the yardstick of every target and of T2)
@@ -104,16 +108,11 @@ OPTIMIZE = {  # the optimiser's settings per scenario (the yardstick of every ta
 @functools.cache
 def scenario_named(name: str) -> ScenarioConfig:
     """``NAME`` or ``NAME:ROUTE`` (the scenario on another route; its reward reference is then measured there)."""
-    from kinetosis.agents.search import reward_reference
+    from kinetosis.agents.search import on_route
 
     base_name, _, route = name.partition(":")
     scenario = load_scenario(base_name)
-    if not route:
-        return scenario
-    moved = build_scenario(scenario, scenario, route=route)
-    if moved.reward_preset is not None:  # the preset's prices at this route's own reference drive
-        moved = moved.model_copy(update={"reward_reference": reward_reference(moved)})
-    return moved
+    return on_route(scenario, route) if route else scenario
 
 
 # ----------------------------------------------------------------------------- measuring

@@ -280,3 +280,95 @@ class ShardedDriveSB3VecEnv(VecEnv):
         self.__dict__.update(state)
         self.pool = ShardPool("sb3", self.config, self.num_envs, self.shards, False, [None] * self.num_envs,
                               self.start_method, shard_states)
+
+
+class RouteMixSB3VecEnv(VecEnv):
+    """Several drive batches side by side as one SB3 ``VecEnv``: sub-environments 0..n_0−1 are the first part's,
+    the next n_1 the second's, and so on; each part steps its own batched simulation, to the same bits as it would
+    alone. For training on several scenarios at once (``AgentConfig.train_routes``: the same vehicle, observation and
+    actions on other routes).
+
+    Parameters
+    ----------
+    parts
+        The batches (:class:`DriveSB3VecEnv`), with equal observation and action spaces. :meth:`seed` seeds
+        sub-environment i with ``seed + i`` over all parts, as a single env would.
+    """
+
+    def __init__(self, parts: Sequence[DriveSB3VecEnv]) -> None:
+        if not parts:
+            raise ValueError("RouteMixSB3VecEnv needs at least one part")
+        first = parts[0]
+        for part in parts[1:]:
+            if part.observation_space != first.observation_space or part.action_space != first.action_space:
+                raise ValueError(f"RouteMixSB3VecEnv: route {part.scenario.route!r} gives observation space "
+                                 f"{part.observation_space} and action space {part.action_space}, route "
+                                 f"{first.scenario.route!r} {first.observation_space} and {first.action_space}: the "
+                                 f"parts must share vehicle, observation and action mode")
+        self.parts = list(parts)
+        self._bounds = np.cumsum([0] + [part.num_envs for part in self.parts])
+        super().__init__(int(self._bounds[-1]), first.observation_space, first.action_space)
+        self._actions: np.ndarray | None = None
+
+    def _split(self, values: Sequence[Any]) -> list[Sequence[Any]]:
+        return [values[start:stop] for start, stop in zip(self._bounds[:-1], self._bounds[1:], strict=True)]
+
+    def _located(self, indices) -> list[tuple[DriveSB3VecEnv, int]]:
+        """(part, index within it) of each selected sub-environment."""
+        located = []
+        for i in self._get_indices(indices):
+            j = int(np.searchsorted(self._bounds, i, side="right")) - 1
+            located.append((self.parts[j], int(i - self._bounds[j])))
+        return located
+
+    def reset(self) -> np.ndarray:
+        """Start every sub-environment's next episode (seeds set by :meth:`seed` go to the parts' sub-envs)."""
+        observations, self.reset_infos = [], []
+        for part, seeds in zip(self.parts, self._split(self._seeds), strict=True):
+            part._seeds = list(seeds)
+            observations.append(part.reset())
+            self.reset_infos += part.reset_infos
+        self._reset_seeds()
+        return np.concatenate(observations)
+
+    def step_async(self, actions: np.ndarray) -> None:
+        """Store the actions for :meth:`step_wait`."""
+        self._actions = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, -1)
+
+    def step_wait(self):
+        """Step every part; sub-environments that end are reset in the same call."""
+        steps = [part.step(actions) for part, actions in zip(self.parts, self._split(self._actions), strict=True)]
+        observation, reward, done, infos = zip(*steps, strict=True)
+        return (np.concatenate(observation), np.concatenate(reward), np.concatenate(done),
+                [info for part_infos in infos for info in part_infos])
+
+    def close(self) -> None:
+        """Close every part."""
+        for part in self.parts:
+            part.close()
+
+    def get_images(self) -> list[np.ndarray | None]:
+        """Each sub-environment's RGB frame (its part's ``render_mode``)."""
+        return [image for part in self.parts for image in part.get_images()]
+
+    def get_attr(self, attr_name: str, indices=None) -> list[Any]:
+        """A sub-environment attribute (:data:`SUB_ENV_ATTRIBUTES`), from the part that holds it."""
+        return [part.get_attr(attr_name, [i])[0] for part, i in self._located(indices)]
+
+    def set_attr(self, attr_name: str, value: Any, indices=None) -> None:
+        """As :meth:`DriveSB3VecEnv.set_attr`: not possible."""
+        self.parts[0].set_attr(attr_name, value)
+
+    def env_method(self, method_name: str, *method_args, indices=None, **method_kwargs) -> list[Any]:
+        """A sub-environment method (:data:`SUB_ENV_METHODS`), called on the part that holds it."""
+        return [part.env_method(method_name, *method_args, indices=[i], **method_kwargs)[0]
+                for part, i in self._located(indices)]
+
+    def env_is_wrapped(self, wrapper_class, indices=None) -> list[bool]:
+        """No sub-environment is wrapped."""
+        return [False for _ in self._get_indices(indices)]
+
+    @property
+    def scenario(self) -> ScenarioConfig:
+        """The first part's scenario (each sub-environment's: ``get_attr("scenario")``)."""
+        return self.parts[0].scenario

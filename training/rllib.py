@@ -8,8 +8,9 @@ fragment per env, ``batch_size`` → ``minibatch_size``, ``n_epochs`` → ``num_
 and ``activation_fn`` onto the default module's ``fcnet_hiddens`` and ``fcnet_activation``. Each of the
 ``--env-runners`` Ray actors steps one ``gym.make_vec``-style batch of ``--envs-per-runner`` vehicles (default: the
 config's ``n_envs``), in ``--shards`` worker processes if given (``envs/sharded_env.py``). RLlib applies no
-``VecNormalize`` (the observations are already scaled by the env's layout), has no ``log_std_init`` and no
-``imitate`` warm start (``kinetosis.training.imitation``); those settings are reported and left out.
+``VecNormalize`` (the observations are already scaled by the env's layout), has no ``log_std_init``, no
+``imitate`` warm start (``kinetosis.training.imitation``) and no ``train_routes``; those settings are reported and
+left out.
 
 A local Ray starts unless ``--address`` joins a cluster (``ray start --head`` on one machine, ``ray start
 --address HEAD:6379`` on the others, kinetosis installed with the ``rllib`` extra on every one). The run folder
@@ -110,6 +111,8 @@ def ppo_config(config: AgentConfig, scenario: ScenarioConfig, env_runners: int, 
     if config.imitate is not None:
         notes.append(f"imitate ({config.imitate.controller}): no behaviour-cloning warm start; RLlib starts from "
                      f"scratch")
+    if config.train_routes:
+        notes.append(f"train_routes ({', '.join(config.train_routes)}): RLlib trains on the scenario's route only")
     if config.policy_kwargs.ortho_init is not None:
         notes.append("policy_kwargs.ortho_init: RLlib's default initialisation")
     rollout = hyper.n_steps * env_runners * envs_per_runner

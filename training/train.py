@@ -396,7 +396,8 @@ def _train_locked(config: AgentConfig, run_dir: Path, resume: bool, progress_bar
         if (run_dir / AGENT_FILE).exists():
             raise ConfigError(f"run folder {run_dir} already holds a run; use --resume {run_dir} or another folder")
         _write_run_configs(config, scenario, run_dir)
-        env = make_vec_env(config, scenario, config.n_envs, seed=config.seed, stagger=True, shards=config.shards)
+        env = make_vec_env(config, scenario, config.n_envs, seed=config.seed, stagger=True, shards=config.shards,
+                           routes=config.train_routes)
         model = make_model(config, env)
         if config.imitate is not None:
             cloned = imitate(model, env, config.imitate, scenario, config.seed, progress_bar)

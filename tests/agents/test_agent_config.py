@@ -24,7 +24,8 @@ from kinetosis.agents.sb3 import (
 from kinetosis.envs.config import ConfigError, shipped_config
 
 SHIPPED = ("ppo_busbridge", "ppo_busbridge_quick", "ppo_carroute", "sac_carroute", "sac_busbridge",
-           "ppo_carroute_gentle", "sac_carroute_gentle", "ppo_carroute_dagger", "sac_carroute_dagger")
+           "ppo_carroute_gentle", "sac_carroute_gentle", "ppo_carroute_dagger", "sac_carroute_dagger",
+           "ppo_carroute_routes")
 
 
 def test_every_shipped_config_is_checked_here():
@@ -122,3 +123,19 @@ def test_the_readme_rl_zoo3_recipe_trains_and_enjoy_loads_it(tmp_path):
 def test_run_folders_written_before_the_rl_zoo3_format_still_load():
     config = load_agent_config("ppo_busbridge")
     assert agent_config_from_mapping(config.model_dump(mode="json"), "old run/agent.yaml") == config
+
+
+def test_train_routes_round_trip_and_bad_ones_are_errors_naming_the_field():
+    mapping = agent_config_mapping(load_agent_config("ppo_carroute"))
+    mapping["kinetosis"]["train_routes"] = ["salter_provocation", "urban_loop"]
+    config = agent_config_from_mapping(mapping, "x")
+    assert config.train_routes == ["salter_provocation", "urban_loop"]
+    assert agent_config_from_mapping(yaml.safe_load(yaml.safe_dump(agent_config_mapping(config))), "x") == config
+    for routes, shards, n_envs, message in ((["urban_loop", "urban_loop"], None, 64, "names a route twice"),
+                                            (["urban_loop"], 2, 64, "train_routes and shards cannot be combined"),
+                                            (["urban_loop", "slalom_900s"], None, 2, "n_envs 2 is fewer than the 3")):
+        bad = agent_config_mapping(load_agent_config("ppo_carroute"))
+        bad["kinetosis"].update({"train_routes": routes, **({"shards": shards} if shards else {})})
+        bad["kinetosis/CarRoute-v0"]["n_envs"] = n_envs
+        with pytest.raises(ConfigError, match=message):
+            agent_config_from_mapping(bad, "x")
