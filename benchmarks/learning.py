@@ -38,6 +38,7 @@ Usage (each step skips what is already done in ``--out``, so an interrupted benc
     python benchmarks/learning.py --driver-family 84 --targets T1-gentle --family-generalisation --out runs/learning
                                       # T2 for the drivers T1 could be cloned from
     python benchmarks/learning.py --t3-sources --out runs/learning   # where T3's lateral seat r.m.s. comes from
+    python benchmarks/learning.py --train --report --targets T1-routes --out runs/learning   # T1-routes (T2 attempt)
     python benchmarks/learning.py --train --report --timesteps 4096 --episodes 2 --out /tmp/tiny   # a smoke run
 
 Each training run writes ``benchmark.json`` beside its run folder with its wall-clock time and end-to-end rate
