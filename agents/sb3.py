@@ -45,6 +45,7 @@ from typing import Any, Literal
 
 import numpy as np
 import torch
+from kinetosis.agents.search import on_route
 from kinetosis.envs.bus_bridge import DEFAULT_SCENARIO as BUS_DEFAULT
 from kinetosis.envs.car_route import DEFAULT_SCENARIO as CAR_DEFAULT
 from kinetosis.envs.config import ConfigError, FrozenModel, read_yaml, resolve_config, validate_mapping
@@ -358,8 +359,6 @@ def make_vec_env(config: AgentConfig, scenario: ScenarioConfig, n_envs: int, see
     """
     stagger_steps = round(config.stagger_seconds / scenario.policy_dt) if stagger else 0
     if routes:
-        from kinetosis.agents.search import on_route
-
         scenarios = [scenario, *(on_route(scenario, route) for route in routes)]
         sizes = [len(rows) for rows in np.array_split(np.arange(n_envs), len(scenarios))]
         starts = np.cumsum([0, *sizes[:-1]])

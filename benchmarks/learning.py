@@ -424,6 +424,12 @@ def _limits_key(row: dict) -> tuple[float, ...]:
     return tuple(row[name] for name in FAMILY_RANGES)
 
 
+def _against_comfort(result: dict[str, np.ndarray], comfort: dict[str, np.ndarray]) -> tuple[float, float]:
+    """The MSDV cut and the travel-time change of ``result`` against the comfort driver's (fractions of it)."""
+    return (float(1 - result["msdv"].mean() / comfort["msdv"].mean()),
+            float(result["travel_time"].mean() / comfort["travel_time"].mean() - 1))
+
+
 def family_generalisation(out: Path, target_name: str, samples: int, around) -> list[str]:
     """T2 for the drivers T1's policies could be cloned from: every driver of the ``--driver-family`` draw within
     T1's time (<= +1 %) and regen (>= 95 %) bounds, with no failures, measured on the target's generalisation routes
@@ -444,24 +450,20 @@ def family_generalisation(out: Path, target_name: str, samples: int, around) -> 
         scenario = scenario_named(route)
         comfort = _baseline("comfort", route, out)
 
-        def versus(result, row_label, route=route, comfort=comfort):
-            cut = 1 - result["msdv"].mean() / comfort["msdv"].mean()
-            slower = result["travel_time"].mean() / comfort["travel_time"].mean() - 1
-            lines.append(f"| {route} | {row_label} | {-100 * cut:+.1f} % | {100 * slower:+.1f} % | "
-                         f"{'met' if cut > 0 and slower <= 0 else 'not met'} |")
-
         for lowest in (scenario.speed_factor_min, 0.5):
             ranged = build_scenario(scenario, scenario, speed_factor_min=lowest)
-            versus(measure(make_baseline("comfort_anchored", ranged), ranged),
-                   f"`comfort_anchored`, speed_factor_min {lowest:g}")
+            cut, slower = _against_comfort(
+                _cached(out / "eval" / f"baseline-comfort_anchored-{route}-speed_factor_min={lowest:g}.json",
+                        lambda ranged=ranged: measure(make_baseline("comfort_anchored", ranged), ranged)), comfort)
+            lines.append(f"| {route} | `comfort_anchored`, speed_factor_min {lowest:g} | {-100 * cut:+.1f} % | "
+                         f"{100 * slower:+.1f} % | {'met' if cut > 0 and slower <= 0 else 'not met'} |")
         for row in kept:
             key = (route, _limits_key(row))
             if key not in measured:
                 limits = {name: row[name] for name in FAMILY_RANGES}
                 result = measure(make_baseline("comfort_anchored", scenario, regen_share=1.0, **limits), scenario)
-                measured[key] = {"route": route, **limits,
-                                 "msdv_cut": 1 - result["msdv"].mean() / comfort["msdv"].mean(),
-                                 "time": result["travel_time"].mean() / comfort["travel_time"].mean() - 1,
+                cut, slower = _against_comfort(result, comfort)
+                measured[key] = {"route": route, **limits, "msdv_cut": cut, "time": slower,
                                  "failures": int(np.isin(result["reason"], FAILURES).sum())}
                 atomic_write_text(path, "".join(json.dumps(value) + "\n" for value in measured.values()))
         here = [measured[(route, _limits_key(r))] for r in kept]
@@ -472,8 +474,7 @@ def family_generalisation(out: Path, target_name: str, samples: int, around) -> 
                      f"{-max(cuts, default=0):+.1f} … {-min(cuts, default=0):+.1f} % | "
                      f"{100 * min((r['time'] for r in here), default=0):+.1f} … "
                      f"{100 * max((r['time'] for r in here), default=0):+.1f} % | {len(met)} met |")
-    with_t1 = [r for r in kept if _limits_key(r) in meets_everywhere
-               and r["msdv_cut"] >= 0.15]
+    with_t1 = [r for r in kept if _limits_key(r) in meets_everywhere and r["msdv_cut"] >= 0.15]
     lines.append(f"| every route | drivers meeting T2 on all of them | {len(meets_everywhere)} | | of those, also T1's "
                  f"-15 % MSDV: {len(with_t1)} |")
     return lines
