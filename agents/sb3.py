@@ -23,6 +23,8 @@ hyperparameter file that ``kinetosis train`` reads too, so one file serves both:
       stagger_seconds: 240             # spread the training episodes along the route first (rl-zoo3: none)
       imitate: {controller: "baseline:comfort_anchored", timesteps: 131072}   # optional warm start (rl-zoo3: none)
       train_routes: [salter_provocation, urban_loop]   # optional: train on these routes too (rl-zoo3: none)
+      residual: {controller: "baseline:comfort_anchored", scale: 0.5}   # optional: the policy corrects a
+                                       # scripted controller (rl-zoo3: none; it would train a plain policy)
 
 ``env_kwargs`` holds the ``scenario`` (``configs/scenarios/NAME.yaml`` or a path) and any ``ScenarioConfig``
 field to override. ``policy_kwargs`` is a mapping, or rl-zoo3's Python form
@@ -45,6 +47,7 @@ from typing import Any, Literal
 
 import numpy as np
 import torch
+from kinetosis.agents.residual import ResidualVecEnv, residual_base
 from kinetosis.agents.search import on_route
 from kinetosis.envs.bus_bridge import DEFAULT_SCENARIO as BUS_DEFAULT
 from kinetosis.envs.car_route import DEFAULT_SCENARIO as CAR_DEFAULT
@@ -160,6 +163,15 @@ class ImitationConfig(FrozenModel):
                         "again on everything gathered")
 
 
+class ResidualConfig(FrozenModel):
+    """The policy's actions as residuals on a scripted controller's (:mod:`kinetosis.agents.residual`)."""
+
+    controller: str = Field(description="the base: baseline:NAME[:key=value,...] or optimized:PATH "
+                            "(kinetosis.agents.specs), driving the training scenario's own action mode")
+    scale: float = Field(0.5, gt=0.0, le=2.0, description="policy action ±1 adds ± this to the base action (action "
+                         "units; the sum is clipped to [−1, 1]); 0.5 is what the learning benchmark ran (T1-residual)")
+
+
 class AgentConfig(FrozenModel):
     """One training run: algorithm, env scenario, vector size, budget, policy, normalisation, hyperparameters."""
 
@@ -193,9 +205,15 @@ class AgentConfig(FrozenModel):
                                     "besides the scenario's own, the n_envs split evenly over all of them (the own "
                                     "route first); each route's reward reference is its own speed-limit drive. "
                                     "Evaluation stays on the scenario's route")
+    residual: ResidualConfig | None = Field(None, description="the policy's actions are added to a scripted "
+                                            "controller's, in training and wherever the run is evaluated; its "
+                                            "action network starts at zero, so the run starts as the controller")
 
     @model_validator(mode="after")
     def _routes_fit(self) -> AgentConfig:
+        if self.imitate is not None and self.residual is not None:
+            raise ValueError("imitate and residual cannot be combined: a residual policy starts as its controller "
+                             "(action 0), a clone learns the controller's actions themselves")
         if len(set(self.train_routes)) != len(self.train_routes):
             raise ValueError(f"train_routes {self.train_routes} names a route twice")
         if self.train_routes and self.shards is not None:
@@ -229,6 +247,7 @@ class KinetosisSection(FrozenModel):
     shards: PositiveInt | None = Field(None, description="AgentConfig.shards (rl-zoo3 has none)")
     imitate: ImitationConfig | None = Field(None, description="AgentConfig.imitate (rl-zoo3 has none)")
     train_routes: list[str] = Field(default_factory=list, description="AgentConfig.train_routes (rl-zoo3 has none)")
+    residual: ResidualConfig | None = Field(None, description="AgentConfig.residual (rl-zoo3 has none)")
 
 
 ZOO_SECTION_KEYS = ("env_kwargs", "n_envs", "n_timesteps", "policy", "policy_kwargs", "normalize")
@@ -310,7 +329,7 @@ def agent_config_from_mapping(document: Any, where: str) -> AgentConfig:
         "policy_kwargs": policy_kwargs, "normalize": normalize, "hyperparameters": hyperparameters,
         "eval": extra.eval, "checkpoint_freq": extra.checkpoint_freq, "torch_threads": extra.torch_threads,
         "stagger_seconds": extra.stagger_seconds, "shards": extra.shards, "imitate": extra.imitate,
-        "train_routes": extra.train_routes,
+        "train_routes": extra.train_routes, "residual": extra.residual,
     }, f"{where}: {env_id}")
     config.typed_hyperparameters(f"{where}: {env_id}")
     return config
@@ -338,7 +357,8 @@ def agent_config_mapping(config: AgentConfig) -> dict[str, Any]:
         "checkpoint_freq": config.checkpoint_freq, "torch_threads": config.torch_threads,
         "stagger_seconds": config.stagger_seconds, **({"shards": config.shards} if config.shards else {}),
         **({"imitate": config.imitate.model_dump()} if config.imitate is not None else {}),
-        **({"train_routes": list(config.train_routes)} if config.train_routes else {})}}
+        **({"train_routes": list(config.train_routes)} if config.train_routes else {}),
+        **({"residual": config.residual.model_dump()} if config.residual is not None else {})}}
 
 
 def load_agent_config(name_or_path: str | Path) -> AgentConfig:
@@ -355,7 +375,8 @@ def make_vec_env(config: AgentConfig, scenario: ScenarioConfig, n_envs: int, see
     ``stagger`` applies the config's ``stagger_seconds`` (the training env; never an evaluation env). With
     ``shards`` = K the batch runs in K worker processes (``ShardedDriveSB3VecEnv``, the same bits). With ``routes``
     (the training env's ``train_routes``) the N envs are split evenly over the scenario's route and these, each
-    route one batch (``RouteMixSB3VecEnv``; env i still seeded ``seed + i``).
+    route one batch (``RouteMixSB3VecEnv``; env i still seeded ``seed + i``). With the config's ``residual`` the
+    batch is wrapped in ``ResidualVecEnv`` (its controller for ``scenario``), below the monitor.
     """
     stagger_steps = round(config.stagger_seconds / scenario.policy_dt) if stagger else 0
     if routes:
@@ -369,6 +390,8 @@ def make_vec_env(config: AgentConfig, scenario: ScenarioConfig, n_envs: int, see
         batch = DriveSB3VecEnv(scenario, n_envs, seed=seed, env_id=config.env, stagger_steps=stagger_steps)
     else:
         batch = ShardedDriveSB3VecEnv(scenario, n_envs, shards, seed=seed, stagger_steps=stagger_steps)
+    if config.residual is not None:
+        batch = ResidualVecEnv(batch, residual_base(config.residual.controller, scenario), config.residual.scale)
     env: VecEnv = VecMonitor(batch)
     if config.normalize is not None:
         hyper = config.typed_hyperparameters()
@@ -381,11 +404,19 @@ def make_vec_env(config: AgentConfig, scenario: ScenarioConfig, n_envs: int, see
 
 def make_model(config: AgentConfig, env: VecEnv, tensorboard_log: str | None = None,
                verbose: int = 0) -> BaseAlgorithm:
-    """A fresh PPO or SAC model on ``env`` with the config's policy, hyperparameters and seed."""
+    """A fresh PPO or SAC model on ``env`` with the config's policy, hyperparameters and seed; with a ``residual``
+    its action mean starts at exactly zero (the last layer's weights and bias; PPO's ``action_net``, SAC's
+    ``actor.mu``), so the policy starts as its controller and exploration (log_std) is around it."""
     hyper = config.typed_hyperparameters().model_dump()
     algorithm = PPO if config.algo == "ppo" else SAC
-    return algorithm(config.policy, env, policy_kwargs=config.policy_kwargs.to_sb3(), seed=config.seed,
-                     tensorboard_log=tensorboard_log, verbose=verbose, device="cpu", **hyper)
+    model = algorithm(config.policy, env, policy_kwargs=config.policy_kwargs.to_sb3(), seed=config.seed,
+                      tensorboard_log=tensorboard_log, verbose=verbose, device="cpu", **hyper)
+    if config.residual is not None:
+        last = model.actor.mu if config.algo == "sac" else model.policy.action_net
+        with torch.no_grad():
+            last.weight.zero_()
+            last.bias.zero_()
+    return model
 
 
 def load_model(algo: Literal["ppo", "sac"], path: str | Path, env: VecEnv | None = None) -> BaseAlgorithm:

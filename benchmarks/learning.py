@@ -18,6 +18,9 @@ configs' seeds, their EvalCallback 10 000 + seed), mean and 95 % interval over t
 * T1-dagger: T1 and T2 as above (``carroute_salter``, ``balanced``), PPO and SAC from the DAgger clone of
   T1-gentle's demonstrator (``ppo_carroute_dagger``, ``sac_carroute_dagger``).
 * T1-routes: T1-dagger's PPO trained on four more routes besides T1's, none of T2's (``ppo_carroute_routes``).
+* T1-residual: T1 and T2 for PPO and SAC whose actions are residuals on T1-dagger's demonstrator, which they start as
+  (``ppo_carroute_residual``, ``sac_carroute_residual``; ``kinetosis.agents.residual``).
+* T1-residual-routes: T1-residual's PPO trained on T1-routes' four more routes (``ppo_carroute_residual_routes``).
 * For every scenario, the gap between the learned policy and the ``kinetosis optimize`` profile (same seeds).
 
 Usage (each step skips what is already done in ``--out``, so an interrupted benchmark resumes, and a larger
@@ -39,6 +42,8 @@ Usage (each step skips what is already done in ``--out``, so an interrupted benc
                                       # T2 for the drivers T1 could be cloned from
     python benchmarks/learning.py --t3-sources --out runs/learning   # where T3's lateral seat r.m.s. comes from
     python benchmarks/learning.py --train --report --targets T1-routes --out runs/learning   # T1-routes (T2 attempt)
+    python benchmarks/learning.py --train --report --targets T1-residual --out runs/learning   # T1-residual
+    python benchmarks/learning.py --train --report --targets T1-residual-routes --out runs/learning
     python benchmarks/learning.py --train --report --timesteps 4096 --episodes 2 --out /tmp/tiny   # a smoke run
 
 Each training run writes ``benchmark.json`` beside its run folder with its wall-clock time and end-to-end rate
@@ -96,6 +101,12 @@ TARGETS = {
     # T1-dagger's PPO trained on four more routes (none of T2's): does the clone then generalise?
     "T1-routes": Target({"ppo": "ppo_carroute_routes"}, "carroute_salter",
                         generalisation=("carroute_curvy", "carroute_salter:choice_long_smooth")),
+    # T1 and T2 for policies that correct T1-dagger's demonstrator instead of cloning it (kinetosis.agents.residual)
+    "T1-residual": Target({"ppo": "ppo_carroute_residual", "sac": "sac_carroute_residual"}, "carroute_salter",
+                          generalisation=("carroute_curvy", "carroute_salter:choice_long_smooth")),
+    # T1-residual's PPO trained on four more routes (none of T2's), as T1-routes is T1-dagger's
+    "T1-residual-routes": Target({"ppo": "ppo_carroute_residual_routes"}, "carroute_salter",
+                                 generalisation=("carroute_curvy", "carroute_salter:choice_long_smooth")),
     "T3": Target({"ppo": "ppo_busbridge", "sac": "sac_busbridge"}, "busbridge_2yr_steer"),
 }
 OPTIMIZE = {  # the optimiser's settings per scenario (the yardstick of every target and of T2)
@@ -275,6 +286,19 @@ def _mean(values) -> str:
     return f"{mean:.3f} ± {half:.3f}" if half else f"{mean:.3f}"
 
 
+def _step_zero_note(out: Path, run_names) -> str:
+    """" (best/ is the step-0 policy in K of N seeds)" where runs evaluated before their first RL step (a clone, or a
+    residual policy's controller) kept that policy as ``best/``: what such a row measures was not learnt by RL."""
+    kept = 0
+    for name in run_names:
+        log = out / name / "eval" / "evaluations.npz"
+        if log.is_file():
+            with np.load(log) as evaluations:
+                means = evaluations["results"].mean(axis=1)
+                kept += int(evaluations["timesteps"][int(np.argmax(means))] == 0)  # EvalCallback keeps the first best
+    return f" (best/ is the step-0 policy in {kept} of {len(run_names)} seeds)" if kept else ""
+
+
 def report(out: Path, targets, algos, seeds) -> list[str]:
     """Evaluate what is there (cached) and return the markdown rows of the learning table."""
     rows = ["| target | algo | seeds | training (steps, wall clock, env-steps/s end to end) | measured (mean ± 95 % "
@@ -312,7 +336,8 @@ def report(out: Path, targets, algos, seeds) -> list[str]:
                 rows.append(f"| {target_name} {target.scenario} | {algo} | {seeds_text} | {training} | MSDV "
                             f"{_pct(msdv_cut)} vs comfort ({comfort['msdv'].mean():.2f} m/s^1.5; target <= -15 %), "
                             f"time {_pct(time_ratio, sign=True)} (<= +1 %), regen {_pct(recovered, plain=True)} of "
-                            f"regen-first (>= 95 %), failures {failures} | {gap} | {'met' if met else 'not met'} |")
+                            f"regen-first (>= 95 %), failures {failures} | {gap} | {'met' if met else 'not met'}"
+                            f"{_step_zero_note(out, list(learned))} |")
                 for name in target.generalisation:
                     comfort = _baseline("comfort", name, out)
                     scores = {run: _learned(out / run, name, out) for run in learned}

@@ -44,6 +44,7 @@ from typing import Any
 
 import numpy as np
 from kinetosis.agents.controllers import Controller, SB3Policy, driving_scenario
+from kinetosis.agents.residual import ResidualController, residual_base
 from kinetosis.agents.sb3 import load_model
 from kinetosis.agents.specs import SCRIPTED_PREFIXES, scripted_controller
 from kinetosis.envs.comfort import metrics
@@ -80,8 +81,9 @@ def parse_policy(spec: str, scenario: ScenarioConfig) -> tuple[str, Controller]:
 
 
 def load_run_policy(run_dir: Path, scenario: ScenarioConfig, which: str = "final", label: str | None = None
-                    ) -> SB3Policy:
-    """The trained model of a run folder with its frozen VecNormalize statistics.
+                    ) -> SB3Policy | ResidualController:
+    """The trained model of a run folder with its frozen VecNormalize statistics (a run with a ``residual``
+    section: the model's actions added to its controller's, :class:`ResidualController`).
 
     ``which`` is ``final`` or ``best``. An unfinished run has no ``final/``: ``final`` then takes its latest
     checkpoint, says so on stderr and names the policy ``RUN:step_<N>`` instead of ``label`` (default: the
@@ -120,7 +122,12 @@ def load_run_policy(run_dir: Path, scenario: ScenarioConfig, which: str = "final
         raise ConfigError(f"run {run_dir} was trained on observations {trained_width} wide; this scenario's env gives "
                           f"{width} (release 0.3 added driver_command and driver_speed_integral, D = 17 + 3 "
                           f"preview_points; or the scenario's preview_points differ): retrain it for this env")
-    return SB3Policy(model, normalization, deterministic=True, name=name, action_mode=trained_on.action_mode)
+    policy = SB3Policy(model, normalization, deterministic=True, name=name, action_mode=trained_on.action_mode)
+    if config.residual is None:
+        return policy
+    # a residual run's actions are corrections to its controller's, here the controller for this scenario
+    return ResidualController(policy, residual_base(config.residual.controller, scenario), config.residual.scale,
+                              name=name)
 
 
 def _read_run_file(path: Path, load):

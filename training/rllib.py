@@ -10,7 +10,7 @@ and ``activation_fn`` onto the default module's ``fcnet_hiddens`` and ``fcnet_ac
 config's ``n_envs``), in ``--shards`` worker processes if given (``envs/sharded_env.py``). RLlib applies no
 ``VecNormalize`` (the observations are already scaled by the env's layout), has no ``log_std_init``, no
 ``imitate`` warm start (``kinetosis.training.imitation``) and no ``train_routes``; those settings are reported and
-left out.
+left out. A ``residual`` config (``kinetosis.agents.residual``) is refused: its policy's actions mean corrections.
 
 A local Ray starts unless ``--address`` joins a cluster (``ray start --head`` on one machine, ``ray start
 --address HEAD:6379`` on the others, kinetosis installed with the ``rllib`` extra on every one). The run folder
@@ -87,6 +87,9 @@ def ppo_config(config: AgentConfig, scenario: ScenarioConfig, env_runners: int, 
 
     if config.algo != "ppo":
         raise ConfigError(f"rllib-train runs PPO; the agent config's algo is {config.algo!r}")
+    if config.residual is not None:
+        raise ConfigError(f"residual ({config.residual.controller}): rllib-train trains plain policies, whose actions "
+                          f"would not mean the same; remove the residual section (kinetosis train runs it)")
     hyper = config.typed_hyperparameters()
     if hyper.use_sde:
         raise ConfigError("hyperparameters.use_sde: RLlib's PPO has no state-dependent exploration; set it false")

@@ -413,7 +413,8 @@ def _train_locked(config: AgentConfig, run_dir: Path, resume: bool, progress_bar
         eval_env, config.seed + EVAL_SEED_OFFSET, n_eval_episodes=config.eval.episodes,
         eval_freq=max(1, config.eval.freq // config.n_envs), deterministic=True, verbose=0,
         log_path=str(run_dir / "eval"), callback_on_new_best=BestModelCallback(run_dir / "best"),
-        evaluate_at_start=config.imitate is not None,  # the clone itself is a candidate for best/
+        # the clone, or the residual policy's controller (its action 0), is itself a candidate for best/
+        evaluate_at_start=config.imitate is not None or config.residual is not None,
     )
     if evaluation_state is not None:
         evaluation.restore(evaluation_state)  # the best so far and the history: best/ is replaced only by a better one

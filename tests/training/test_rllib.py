@@ -93,3 +93,14 @@ def test_kinetosis_evaluate_judges_the_rllib_policy_beside_a_baseline(rllib_run,
     text = json.dumps(results)
     assert str(rllib_run.run_dir) in text and "baseline:speed_limit" in text
     assert (out / "report.md").is_file() and (out / "results.csv").is_file()
+
+
+def test_a_residual_config_is_refused_before_anything_is_written(tmp_path):
+    from kinetosis.agents.sb3 import load_agent_config
+    from kinetosis.envs.config import ConfigError
+    from kinetosis.training.rllib import train_rllib
+
+    config = load_agent_config("ppo_carroute_residual")
+    with pytest.raises(ConfigError, match=r"residual \(baseline:comfort_anchored.*\): rllib-train trains plain"):
+        train_rllib(config, tmp_path / "run", progress_bar=False)
+    assert not (tmp_path / "run").exists()
