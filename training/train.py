@@ -16,7 +16,8 @@ is the batched drive simulation behind SB3's ``VecMonitor`` and ``VecNormalize``
   never replaces ``best/``, and the evaluation history continues);
 * ``imitation.json`` where the config has an ``imitate`` section: the behaviour-cloning warm start's
   demonstration size and action errors before and after (:mod:`kinetosis.training.imitation`); such a run is
-  evaluated once before its first RL step, so ``best/`` is the clone itself unless RL beats it;
+  evaluated once before its first RL step, so ``best/`` is the clone itself unless RL beats it; so is a run with a
+  ``residual`` section (:mod:`kinetosis.agents.residual`), whose step-0 policy is its controller;
 * ``logs/``: TensorBoard events and ``progress.csv`` with SB3's metrics and, per rollout and per episode, each
   reward term raw (its unit in the tag) and weighted, and each occupant's MSDV (``DriveTermsCallback`` in
   :mod:`kinetosis.agents.sb3` names every tag).
@@ -404,6 +405,9 @@ def _train_locked(config: AgentConfig, run_dir: Path, resume: bool, progress_bar
             atomic_write_text(run_dir / IMITATION_FILE, json.dumps(cloned, indent=1))
             print(f"kinetosis train: cloned {config.imitate.controller} from {cloned['demonstration_steps']:.0f} steps "
                   f"(action mean squared error {cloned['action_mse_before']:.4f} -> {cloned['action_mse_after']:.4f})")
+        if config.residual is not None:
+            print(f"kinetosis train: the policy's actions are residuals (scale {config.residual.scale}) on "
+                  f"{config.residual.controller}; it starts as that controller")
         logs = run_dir / "logs" / "run"
     model.set_logger(configure(str(logs), ["csv", "tensorboard"]))
 
