@@ -210,7 +210,7 @@ class AgentConfig(FrozenModel):
                                             "action network starts at zero, so the run starts as the controller")
 
     @model_validator(mode="after")
-    def _routes_fit(self) -> AgentConfig:
+    def _consistent(self) -> AgentConfig:
         if self.imitate is not None and self.residual is not None:
             raise ValueError("imitate and residual cannot be combined: a residual policy starts as its controller "
                              "(action 0), a clone learns the controller's actions themselves")

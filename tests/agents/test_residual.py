@@ -3,7 +3,6 @@ evaluation adds the policy to the controller as training did, and a residual run
 
 from __future__ import annotations
 
-import signal
 import warnings
 
 import numpy as np
@@ -23,7 +22,6 @@ from kinetosis.envs.config import ConfigError
 from kinetosis.training.evaluate import load_run_policy
 from kinetosis.training.train import EVAL_SEED_OFFSET, train
 from pydantic import ValidationError
-from stable_baselines3.common.callbacks import BaseCallback
 
 BASE = "baseline:comfort_anchored:jerk_max=0.3,regen_share=1"
 TINY = {"ppo": {"n_steps": 32, "batch_size": 32, "n_epochs": 2},
@@ -90,9 +88,8 @@ def test_a_zero_residual_drives_as_its_controller_to_the_bit_through_resets():
 def test_a_fresh_residual_model_acts_zero_where_a_plain_one_does_not(algo):
     agent = config(algo)
     scenario = agent.scenario_config()
-    observation = np.random.default_rng(0).normal(size=(50, make_vec_env(agent, scenario, 2, 0).observation_space
-                                                        .shape[0])).astype(np.float32)
     residual = make_model(agent, make_vec_env(agent, scenario, 2, seed=0))
+    observation = np.random.default_rng(0).normal(size=(50, *residual.observation_space.shape)).astype(np.float32)
     plain_agent = agent.model_copy(update={"residual": None})
     plain = make_model(plain_agent, make_vec_env(plain_agent, scenario, 2, seed=0))
     np.testing.assert_array_equal(residual.predict(observation, deterministic=True)[0], 0.0)
@@ -126,24 +123,11 @@ def test_the_run_starts_as_its_controller_and_evaluates_as_it_trained(tmp_path):
     assert not np.array_equal(evaluated, by_controller)
 
 
-class RaiseSigint(BaseCallback):
-    """Ctrl-C at a given timestep, mid-rollout."""
-
-    def __init__(self, at: int) -> None:
-        super().__init__()
-        self.at = at
-
-    def _on_step(self) -> bool:
-        if self.num_timesteps == self.at:
-            signal.raise_signal(signal.SIGINT)
-        return True
-
-
 @pytest.mark.slow
-def test_an_interrupted_residual_run_resumes_to_the_uninterrupted_model(tmp_path):
+def test_an_interrupted_residual_run_resumes_to_the_uninterrupted_model(tmp_path, sigint_at):
     agent = config()
     train(agent, tmp_path / "straight", progress_bar=False)
-    assert train(agent, tmp_path / "broken", progress_bar=False, callbacks=[RaiseSigint(100)]).interrupted
+    assert train(agent, tmp_path / "broken", progress_bar=False, callbacks=[sigint_at(100)]).interrupted
     train(agent, tmp_path / "broken", resume=True, progress_bar=False)  # the controller's state came back too
     straight = load_model("ppo", tmp_path / "straight" / "final" / "model.zip").policy.state_dict()
     again = load_model("ppo", tmp_path / "broken" / "final" / "model.zip").policy.state_dict()

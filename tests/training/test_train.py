@@ -88,19 +88,6 @@ def test_resume_without_checkpoint_is_a_clear_error(tmp_path, capsys):
     assert "no such folder" in capsys.readouterr().err
 
 
-class RaiseSigint(BaseCallback):
-    """Ctrl-C as a user gives it: a real SIGINT at a given timestep, mid-rollout."""
-
-    def __init__(self, at: int) -> None:
-        super().__init__()
-        self.at = at
-
-    def _on_step(self) -> bool:
-        if self.num_timesteps == self.at:
-            signal.raise_signal(signal.SIGINT)
-        return True
-
-
 class SpoilThePolicy(BaseCallback):
     """At one timestep, replace the policy's output layer by large fixed numbers (later models evaluate worse);
     a resumed run past that timestep does not do it again (its checkpoint already holds the spoilt policy)."""
@@ -119,12 +106,12 @@ class SpoilThePolicy(BaseCallback):
         return True
 
 
-def test_an_interrupted_training_leaves_no_file_open(tmp_path):
+def test_an_interrupted_training_leaves_no_file_open(tmp_path, sigint_at):
     # the run's CSV and TensorBoard logs and both envs are closed however training ends; before, the logger's
     # progress.csv was left to the garbage collector, whose ResourceWarning surfaced in whichever test came next
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", ResourceWarning)
-        result = train(tiny_config("ppo", 128), tmp_path / "run", progress_bar=False, callbacks=[RaiseSigint(64)])
+        result = train(tiny_config("ppo", 128), tmp_path / "run", progress_bar=False, callbacks=[sigint_at(64)])
         gc.collect()
     assert result.interrupted
     assert [str(w.message) for w in caught if issubclass(w.category, ResourceWarning)] == []
@@ -132,10 +119,10 @@ def test_an_interrupted_training_leaves_no_file_open(tmp_path):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("algo", ["ppo", "sac"])
-def test_interrupt_and_resume_gives_the_uninterrupted_model(tmp_path, algo):
+def test_interrupt_and_resume_gives_the_uninterrupted_model(tmp_path, algo, sigint_at):
     config = tiny_config(algo)
     train(config, tmp_path / "straight", progress_bar=False)
-    interrupted = train(config, tmp_path / "broken", progress_bar=False, callbacks=[RaiseSigint(100)])
+    interrupted = train(config, tmp_path / "broken", progress_bar=False, callbacks=[sigint_at(100)])
     # the checkpoint is taken at the next rollout start after the Ctrl-C (PPO: 64-step rollouts)
     assert interrupted.interrupted and interrupted.num_timesteps == (128 if algo == "ppo" else 104)
     assert not (tmp_path / "broken" / "final").exists()
@@ -181,7 +168,7 @@ def evaluations(run_dir):
 
 
 @pytest.mark.slow
-def test_a_resumed_run_keeps_the_best_model_and_the_evaluations_of_an_uninterrupted_one(tmp_path):
+def test_a_resumed_run_keeps_the_best_model_and_the_evaluations_of_an_uninterrupted_one(tmp_path, sigint_at):
     """Guards issue 16, defect 1: the resume built a fresh eval callback, so best/ took the next evaluation's model
     however bad, and evaluations.npz lost every evaluation before the checkpoint."""
     config = tiny_config("ppo", n_timesteps=384)
@@ -191,7 +178,7 @@ def test_a_resumed_run_keeps_the_best_model_and_the_evaluations_of_an_uninterrup
     means = np.mean(straight_results, axis=1)
     assert straight_steps == [128, 256, 384] and means[0] > means[1:].max()  # the first model stays the best
     train(config, tmp_path / "broken", progress_bar=False,
-          callbacks=[SpoilThePolicy(140), RaiseSigint(150)])  # checkpoint at 192
+          callbacks=[SpoilThePolicy(140), sigint_at(150)])  # checkpoint at 192
     train(read_run_configs(tmp_path / "broken")[0], tmp_path / "broken", resume=True, progress_bar=False,
           callbacks=[SpoilThePolicy(140)])
     assert evaluations(tmp_path / "broken") == (straight_steps, straight_results)
@@ -249,12 +236,12 @@ def test_a_second_training_into_a_running_run_folder_is_an_error(tmp_path, capsy
 
 
 @pytest.fixture(scope="module")
-def unfinished_run(tmp_path_factory):
+def unfinished_run(tmp_path_factory, sigint_at):
     """A tiny PPO run stopped by Ctrl-C: checkpoints at 64 and 128 timesteps, no final/."""
     run_dir = tmp_path_factory.mktemp("unfinished") / "run"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
-        result = train(tiny_config("ppo"), run_dir, progress_bar=False, callbacks=[RaiseSigint(100)])
+        result = train(tiny_config("ppo"), run_dir, progress_bar=False, callbacks=[sigint_at(100)])
     assert result.interrupted and [p.name for p in checkpoint_dirs(run_dir)] == ["step_0000000064",
                                                                                  "step_0000000128"]
     return run_dir
