@@ -21,6 +21,9 @@ configs' seeds, their EvalCallback 10 000 + seed), mean and 95 % interval over t
 * T1-residual: T1 and T2 for PPO and SAC whose actions are residuals on T1-dagger's demonstrator, which they start as
   (``ppo_carroute_residual``, ``sac_carroute_residual``; ``kinetosis.agents.residual``).
 * T1-residual-routes: T1-residual's PPO trained on T1-routes' four more routes (``ppo_carroute_residual_routes``).
+* T1-wide: T1 and T2 on ``carroute_salter_wide`` (the speed channel's floor at 0.5 instead of 0.7), PPO as a residual
+  on a comfort driver that ``--search-driver`` chose for T1's and T2's criteria on seeds none of the held-out ones
+  (``ppo_carroute_residual_wide``).
 * For every scenario, the gap between the learned policy and the ``kinetosis optimize`` profile (same seeds).
 
 Usage (each step skips what is already done in ``--out``, so an interrupted benchmark resumes, and a larger
@@ -44,6 +47,10 @@ Usage (each step skips what is already done in ``--out``, so an interrupted benc
     python benchmarks/learning.py --train --report --targets T1-routes --out runs/learning   # T1-routes (T2 attempt)
     python benchmarks/learning.py --train --report --targets T1-residual --out runs/learning   # T1-residual
     python benchmarks/learning.py --train --report --targets T1-residual-routes --out runs/learning
+    python benchmarks/learning.py --search-driver 24 --targets T1-wide --out runs/learning \\
+  --around lateral_accel_max=1.27,lateral_jerk_max=0.38,accel_max=1.02,decel_max=1.83,planning_decel=0.68,jerk_max=0.28
+                                      # CMA-ES over the comfort driver's limits for T1 and T2 (T1-wide's driver)
+    python benchmarks/learning.py --optimize --train --report --targets T1-wide --out runs/learning   # T1-wide
     python benchmarks/learning.py --train --report --timesteps 4096 --episodes 2 --out /tmp/tiny   # a smoke run
 
 Each training run writes ``benchmark.json`` beside its run folder with its wall-clock time and end-to-end rate
@@ -54,6 +61,7 @@ from __future__ import annotations
 
 import argparse
 import functools
+import hashlib
 import json
 import math
 import time
@@ -73,6 +81,7 @@ from kinetosis.training.evaluate import load_run_policy
 from kinetosis.training.optimize import OptimizeSettings, optimize
 from kinetosis.training.train import train
 from scipy import stats
+from tqdm import tqdm
 
 EVAL_SEEDS = list(range(1000, 1020))
 """The held-out evaluation seeds (``--episodes`` shortens the list, for smoke runs)."""
@@ -107,6 +116,10 @@ TARGETS = {
     # T1-residual's PPO trained on four more routes (none of T2's), as T1-routes is T1-dagger's
     "T1-residual-routes": Target({"ppo": "ppo_carroute_residual_routes"}, "carroute_salter",
                                  generalisation=("carroute_curvy", "carroute_salter:choice_long_smooth")),
+    # T1 and T2 with the speed channel's floor at 0.5, PPO as a residual on a driver searched for both targets
+    "T1-wide": Target({"ppo": "ppo_carroute_residual_wide"}, "carroute_salter_wide",
+                      generalisation=("carroute_salter_wide:choice_short_curvy",
+                                      "carroute_salter_wide:choice_long_smooth")),
     "T3": Target({"ppo": "ppo_busbridge", "sac": "sac_busbridge"}, "busbridge_2yr_steer"),
 }
 OPTIMIZE = {  # the optimiser's settings per scenario (the yardstick of every target and of T2)
@@ -114,6 +127,7 @@ OPTIMIZE = {  # the optimiser's settings per scenario (the yardstick of every ta
     "busbridge_2yr_steer": OptimizeSettings(knots=40, generations=120, train_seeds=(0, 1, 2, 3)),
     "carroute_curvy": OptimizeSettings(knots=48, generations=200, train_seeds=(0, 1, 2, 3)),
     "carroute_salter_gentle": OptimizeSettings(knots=48, generations=200, train_seeds=(0, 1, 2, 3)),
+    "carroute_salter_wide": OptimizeSettings(knots=48, generations=200, train_seeds=(0, 1, 2, 3)),
 }
 
 
@@ -505,6 +519,128 @@ def family_generalisation(out: Path, target_name: str, samples: int, around) -> 
     return lines
 
 
+SEARCH_SEEDS = list(range(2000, 2008))
+"""The seeds ``--search-driver`` measures its drivers on: none of the held-out ones, which judge what it chose."""
+SEARCH_BOUNDS = {  # the search's box for the comfort driver's limits [m/s², m/s³], wider than FAMILY_RANGES
+    "lateral_accel_max": (0.3, 3.0), "lateral_jerk_max": (0.15, 1.5), "accel_max": (0.3, 1.5),
+    "decel_max": (0.6, 3.0), "planning_decel": (0.3, 1.2), "jerk_max": (0.1, 1.0)}
+SEARCH_POPULATION = 8
+
+
+def _search_scores(scenario_name: str, limits: dict[str, float], seeds) -> dict[str, float]:
+    """A comfort driver with ``limits`` (regen first) through the speed channel of ``scenario_name``: its MSDV cut,
+    travel-time change and failures against the comfort driver there, and its regen against regen-first's, all on
+    ``seeds``."""
+    scenario = scenario_named(scenario_name)
+    comfort, regen = _search_baselines(scenario_name, tuple(seeds))
+    result = measure(make_baseline("comfort_anchored", scenario, regen_share=1.0, **limits), scenario, seeds)
+    cut, slower = _against_comfort(result, comfort)
+    return {"cut": cut, "time": slower, "regen": float(result["regenerated"].mean() / regen["regenerated"].mean())
+            if regen["regenerated"].mean() > 0 else 1.0, "failures": int(np.isin(result["reason"], FAILURES).sum())}
+
+
+@functools.cache
+def _search_baselines(scenario_name: str, seeds: tuple[int, ...]):
+    """The comfort driver's and regen-first's measurements on ``seeds`` (what the search's scores are against)."""
+    scenario = scenario_named(scenario_name)
+    return tuple(measure(make_baseline(name, scenario), scenario, list(seeds)) for name in ("comfort", "regen_first"))
+
+
+def _search_fitness(scores: dict[str, dict[str, float]], scenario_name: str) -> tuple[float, float]:
+    """(shortfall, slack) of a searched driver's scores per scenario: the shortfall sums (fractions) how far each
+    criterion misses its target with a margin for a residual policy's drift (T1 on ``scenario_name``: MSDV cut >=
+    17.5 %, time <= -0.2 %, regen >= 98 %; T2 on the others: cut >= 2 %, time <= -0.5 %), plus the failures; the
+    slack is the smallest distance of a criterion from its plain target (T1's -15 % and +1 %, T2's 0 and 0)."""
+    t1 = scores[scenario_name]
+    shortfall = (max(0.0, 0.175 - t1["cut"]) + max(0.0, t1["time"] + 0.002) + max(0.0, 0.98 - t1["regen"])
+                 + sum(value["failures"] for value in scores.values()))
+    slack = min(t1["cut"] - 0.15, 0.01 - t1["time"])
+    for name, value in scores.items():
+        if name != scenario_name:
+            shortfall += max(0.0, 0.02 - value["cut"]) + max(0.0, value["time"] + 0.005)
+            slack = min(slack, value["cut"], -value["time"])
+    return shortfall, slack
+
+
+def _meets_targets(scores: dict[str, dict[str, float]], scenario_name: str) -> bool:
+    """Whether the scores meet T1's criteria on ``scenario_name`` and T2's on the others, without margins."""
+    t1 = scores[scenario_name]
+    return (t1["cut"] >= 0.15 and t1["time"] <= 0.01 and t1["regen"] >= 0.95
+            and all(value["failures"] == 0 for value in scores.values())
+            and all(value["cut"] > 0 and value["time"] <= 0 for name, value in scores.items() if name != scenario_name))
+
+
+def driver_search(out: Path, target_name: str, generations: int, start: dict[str, float],
+                  on_routes: tuple[str, ...] = (), progress: bool = True) -> list[str]:
+    """CMA-ES (``cmaes``, seed 0, population 8, step 0.15 in log space, within :data:`SEARCH_BOUNDS`) over the
+    comfort driver's limits, from ``start``: each driver (regen first, through the target's speed channel) is
+    measured on :data:`SEARCH_SEEDS` on the target's scenario and its T2 routes (or, given ``on_routes``, the
+    target's scenario on those routes instead, so that T2's routes stay unseen until the end) and scored 10 ×
+    shortfall − min(slack, 0.05) (:func:`_search_fitness`), so the search first meets every criterion with its
+    margin and then widens the narrowest. Every driver is kept in ``out/driver_search-SCENARIO-DIGEST.jsonl`` (the
+    digest of the start and the routes); a rerun replays the stored scores through the same CMA (its asks depend
+    only on its seed and the scores told) and continues. Returns the markdown rows of the chosen driver (the best
+    score among those meeting every criterion on the search seeds, without the margins; the best score where none
+    does), on the search seeds and routes, and on the held-out seeds on the target's scenario and T2's routes."""
+    from cmaes import CMA
+
+    target = TARGETS[target_name]
+    routes = (target.scenario, *(f"{target.scenario}:{route}" for route in on_routes)) if on_routes else \
+        (target.scenario, *target.generalisation)
+    digest = hashlib.sha256(json.dumps([start, routes], sort_keys=True).encode()).hexdigest()[:8]
+    path = out / f"driver_search-{target.scenario}-{digest}.jsonl"
+    rows = _jsonl(path)
+    names = list(SEARCH_BOUNDS)
+    bounds = np.log(np.array([SEARCH_BOUNDS[name] for name in names]))
+    optimizer = CMA(mean=np.log([start[name] for name in names]), sigma=0.15, bounds=bounds, seed=0,
+                    population_size=SEARCH_POPULATION)
+    index = 0
+    for generation in tqdm(range(generations), desc="driver search", unit="generation", disable=not progress):
+        told = []
+        for _ in range(SEARCH_POPULATION):
+            x = optimizer.ask()
+            limits = {name: round(float(value), 3) for name, value in zip(names, np.exp(x), strict=True)}
+            if index < len(rows):
+                row = rows[index]
+                if {name: row[name] for name in names} != limits:
+                    raise RuntimeError(f"{path} row {index + 1} is not this search's driver; move the file away")
+            else:
+                scores = {name: _search_scores(name, limits, SEARCH_SEEDS) for name in routes}
+                shortfall, slack = _search_fitness(scores, target.scenario)
+                row = {"generation": generation, **limits, "shortfall": shortfall, "slack": slack,
+                       "fitness": 10 * shortfall - min(slack, 0.05), "scores": scores}
+                rows.append(row)
+                path.parent.mkdir(parents=True, exist_ok=True)
+                atomic_write_text(path, "".join(json.dumps(value) + "\n" for value in rows))
+            told.append((x, row["fitness"]))
+            index += 1
+        optimizer.tell(told)
+    searched = rows[:index]
+    meeting = [row for row in searched if _meets_targets(row["scores"], target.scenario)]
+    best = min(meeting or searched, key=lambda row: row["fitness"])
+    limits = {name: best[name] for name in names}
+    chosen = (f"best of the {len(meeting)} meeting every criterion" if meeting
+              else "best score; none meets every criterion")
+    lines = [f"| {target.scenario}, driver search ({index} drivers, {generations} generations) | seeds | route | "
+             "MSDV vs comfort | time vs comfort | regen vs regen-first | failures |", "|---|---|---|---|---|---|---|",
+             f"| {chosen}: {', '.join(f'{name}={value:g}' for name, value in limits.items())} | | | | | | |"]
+    judged = (target.scenario, *target.generalisation)
+    cache = out / "eval" / f"search-{target.scenario}-{'-'.join(f'{v:g}' for v in limits.values())}.json"
+    if cache.is_file():
+        held_out = json.loads(cache.read_text())
+    else:
+        held_out = {name: _search_scores(name, limits, EVAL_SEEDS) for name in judged}
+        cache.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(cache, json.dumps(held_out))
+    for label, scores in (("search 2000-2007", best["scores"]), ("held out 1000-1019", held_out)):
+        for name in scores:
+            value = scores[name]
+            regen = f"{100 * value['regen']:.0f} %" if name == target.scenario else ""  # a T1 criterion only
+            lines.append(f"| | {label} | {name} | {-100 * value['cut']:+.1f} % | {100 * value['time']:+.1f} % | "
+                         f"{regen} | {value['failures']} |")
+    return lines
+
+
 def lateral_sources(out: Path) -> list[str]:
     """Where T3's lateral seat r.m.s. comes from: the speed-limit driver on T3's scenario with each excitation
     switched off in turn (wind, bridge-deck motion, road roughness at class A), on the held-out seeds (cached in
@@ -563,13 +699,19 @@ def main() -> None:
     parser.add_argument("--family-seed", type=int, default=0, help="with --driver-family: the draw's seed (default 0)")
     parser.add_argument("--family-generalisation", action="store_true", help="with --driver-family: also measure "
                         "the drivers within T1's time and regen bounds on the target's T2 routes")
+    parser.add_argument("--search-driver", type=int, metavar="GENERATIONS", help="CMA-ES over the comfort "
+                        "driver's limits for the first target's T1 and T2 criteria, from --around's driver")
+    parser.add_argument("--search-routes", nargs="+", default=(), metavar="ROUTE", help="with --search-driver: "
+                        "score T2's criteria on these routes instead of T2's own (which are then judged unseen)")
     parser.add_argument("--t3-sources", action="store_true", help="T3's lateral seat r.m.s. with each excitation "
                         "off in turn (speed-limit driver)")
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args()
     EVAL_SEEDS[:] = range(1000, 1000 + args.episodes)
-    if not (args.prices or args.optimize or args.train or args.report or args.driver_family or args.t3_sources):
-        parser.error("give at least one of --prices, --optimize, --train, --report, --driver-family, --t3-sources")
+    if not (args.prices or args.optimize or args.train or args.report or args.driver_family or args.search_driver
+            or args.t3_sources):
+        parser.error("give at least one of --prices, --optimize, --train, --report, --driver-family, "
+                     "--search-driver, --t3-sources")
     if args.prices:
         print("\n".join(prices()))
     if args.optimize:
@@ -577,21 +719,28 @@ def main() -> None:
     if args.train:
         run_training(args.out, args.targets, args.algos, args.seeds, args.timesteps, args.max_seconds,
                      not args.no_progress)
-    if (args.around or args.family_generalisation) and not args.driver_family:
-        parser.error("--around and --family-generalisation go with --driver-family N")
+    if args.family_generalisation and not args.driver_family:
+        parser.error("--family-generalisation goes with --driver-family N")
+    if args.around and not (args.driver_family or args.search_driver):
+        parser.error("--around goes with --driver-family N or --search-driver GENERATIONS")
+    if args.search_driver and not args.around:
+        parser.error("--search-driver starts from --around's driver: give it")
+    around = None
+    if args.around:
+        try:
+            around = {name: float(value) for name, value in (item.split("=") for item in args.around.split(","))}
+        except ValueError:
+            parser.error(f"--around {args.around!r}: give NAME=VALUE pairs separated by commas")
+        if set(around) != set(FAMILY_RANGES):
+            parser.error(f"--around must give each of {', '.join(FAMILY_RANGES)} once (got {', '.join(around)})")
     if args.driver_family:
-        around = None
-        if args.around:
-            try:
-                around = {name: float(value) for name, value in (item.split("=") for item in args.around.split(","))}
-            except ValueError:
-                parser.error(f"--around {args.around!r}: give NAME=VALUE pairs separated by commas")
-            if set(around) != set(FAMILY_RANGES):
-                parser.error(f"--around must give each of {', '.join(FAMILY_RANGES)} once (got {', '.join(around)})")
         print("\n".join(driver_family(args.out, TARGETS[args.targets[0]].scenario, args.driver_family,
                                        args.family_seed, around)))
         if args.family_generalisation:
             print("\n".join(family_generalisation(args.out, args.targets[0], args.driver_family, around)))
+    if args.search_driver:
+        print("\n".join(driver_search(args.out, args.targets[0], args.search_driver, around,
+                                       tuple(args.search_routes), not args.no_progress)))
     if args.t3_sources:
         print("\n".join(lateral_sources(args.out)))
     if args.report:
