@@ -24,6 +24,8 @@ configs' seeds, their EvalCallback 10 000 + seed), mean and 95 % interval over t
 * T1-wide: T1 and T2 on ``carroute_salter_wide`` (the speed channel's floor at 0.5 instead of 0.7), PPO as a residual
   on a comfort driver that ``--search-driver`` chose for T1's and T2's criteria on seeds none of the held-out ones
   (``ppo_carroute_residual_wide``).
+* T1-wide-blind: T1-wide with the driver searched on two other routes instead of T2's, so that T2 judges routes
+  neither the driver nor the policy has driven (``ppo_carroute_residual_wide_blind``).
 * For every scenario, the gap between the learned policy and the ``kinetosis optimize`` profile (same seeds).
 
 Usage (each step skips what is already done in ``--out``, so an interrupted benchmark resumes, and a larger
@@ -51,6 +53,9 @@ Usage (each step skips what is already done in ``--out``, so an interrupted benc
   --around lateral_accel_max=1.27,lateral_jerk_max=0.38,accel_max=1.02,decel_max=1.83,planning_decel=0.68,jerk_max=0.28
                                       # CMA-ES over the comfort driver's limits for T1 and T2 (T1-wide's driver)
     python benchmarks/learning.py --optimize --train --report --targets T1-wide --out runs/learning   # T1-wide
+    python benchmarks/learning.py --search-driver 8 --targets T1-wide-blind --out runs/learning \\
+      --search-routes salter_circuit choice_rough_shortcut --around ...   # T1-wide-blind's driver
+    python benchmarks/learning.py --train --report --targets T1-wide-blind --out runs/learning
     python benchmarks/learning.py --train --report --timesteps 4096 --episodes 2 --out /tmp/tiny   # a smoke run
 
 Each training run writes ``benchmark.json`` beside its run folder with its wall-clock time and end-to-end rate
@@ -120,6 +125,10 @@ TARGETS = {
     "T1-wide": Target({"ppo": "ppo_carroute_residual_wide"}, "carroute_salter_wide",
                       generalisation=("carroute_salter_wide:choice_short_curvy",
                                       "carroute_salter_wide:choice_long_smooth")),
+    # T1-wide with a driver searched on two other routes (none of T2's): T2 as a test on unseen routes
+    "T1-wide-blind": Target({"ppo": "ppo_carroute_residual_wide_blind"}, "carroute_salter_wide",
+                            generalisation=("carroute_salter_wide:choice_short_curvy",
+                                            "carroute_salter_wide:choice_long_smooth")),
     "T3": Target({"ppo": "ppo_busbridge", "sac": "sac_busbridge"}, "busbridge_2yr_steer"),
 }
 OPTIMIZE = {  # the optimiser's settings per scenario (the yardstick of every target and of T2)

@@ -26,7 +26,8 @@ from kinetosis.envs.config import ConfigError, shipped_config
 SHIPPED = ("ppo_busbridge", "ppo_busbridge_quick", "ppo_carroute", "sac_carroute", "sac_busbridge",
            "ppo_carroute_gentle", "sac_carroute_gentle", "ppo_carroute_dagger", "sac_carroute_dagger",
            "ppo_carroute_routes", "ppo_carroute_residual", "ppo_carroute_residual_routes",
-           "sac_carroute_residual", "ppo_carroute_residual_wide")
+           "sac_carroute_residual", "ppo_carroute_residual_wide",
+           "ppo_carroute_residual_wide_blind")
 
 
 def test_every_shipped_config_is_checked_here():
