@@ -53,7 +53,7 @@ Usage (each step skips what is already done in ``--out``, so an interrupted benc
   --around lateral_accel_max=1.27,lateral_jerk_max=0.38,accel_max=1.02,decel_max=1.83,planning_decel=0.68,jerk_max=0.28
                                       # CMA-ES over the comfort driver's limits for T1 and T2 (T1-wide's driver)
     python benchmarks/learning.py --optimize --train --report --targets T1-wide --out runs/learning   # T1-wide
-    python benchmarks/learning.py --search-driver 8 --targets T1-wide-blind --out runs/learning \\
+    python benchmarks/learning.py --search-driver 9 --targets T1-wide-blind --out runs/learning \\
       --search-routes salter_circuit choice_rough_shortcut --around ...   # T1-wide-blind's driver
     python benchmarks/learning.py --train --report --targets T1-wide-blind --out runs/learning
     python benchmarks/learning.py --train --report --timesteps 4096 --episodes 2 --out /tmp/tiny   # a smoke run
