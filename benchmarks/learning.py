@@ -536,12 +536,12 @@ SEARCH_BOUNDS = {  # the search's box for the comfort driver's limits [m/s², m/
 SEARCH_POPULATION = 8
 
 
-def _search_scores(scenario_name: str, limits: dict[str, float], seeds) -> dict[str, float]:
+def _search_scores(scenario_name: str, limits: dict[str, float], seeds, comfort: dict[str, np.ndarray],
+                   regen: dict[str, np.ndarray]) -> dict[str, float]:
     """A comfort driver with ``limits`` (regen first) through the speed channel of ``scenario_name``: its MSDV cut,
-    travel-time change and failures against the comfort driver there, and its regen against regen-first's, all on
-    ``seeds``."""
+    travel-time change and failures against ``comfort`` (the comfort driver's measurement on the same ``seeds``),
+    and its regen against ``regen`` (regen-first's)."""
     scenario = scenario_named(scenario_name)
-    comfort, regen = _search_baselines(scenario_name, tuple(seeds))
     result = measure(make_baseline("comfort_anchored", scenario, regen_share=1.0, **limits), scenario, seeds)
     cut, slower = _against_comfort(result, comfort)
     return {"cut": cut, "time": slower, "regen": float(result["regenerated"].mean() / regen["regenerated"].mean())
@@ -549,10 +549,10 @@ def _search_scores(scenario_name: str, limits: dict[str, float], seeds) -> dict[
 
 
 @functools.cache
-def _search_baselines(scenario_name: str, seeds: tuple[int, ...]):
-    """The comfort driver's and regen-first's measurements on ``seeds`` (what the search's scores are against)."""
+def _search_baselines(scenario_name: str):
+    """The comfort driver's and regen-first's measurements on :data:`SEARCH_SEEDS` (what the search scores against)."""
     scenario = scenario_named(scenario_name)
-    return tuple(measure(make_baseline(name, scenario), scenario, list(seeds)) for name in ("comfort", "regen_first"))
+    return tuple(measure(make_baseline(name, scenario), scenario, SEARCH_SEEDS) for name in ("comfort", "regen_first"))
 
 
 def _search_fitness(scores: dict[str, dict[str, float]], scenario_name: str) -> tuple[float, float]:
@@ -614,7 +614,8 @@ def driver_search(out: Path, target_name: str, generations: int, start: dict[str
                 if {name: row[name] for name in names} != limits:
                     raise RuntimeError(f"{path} row {index + 1} is not this search's driver; move the file away")
             else:
-                scores = {name: _search_scores(name, limits, SEARCH_SEEDS) for name in routes}
+                scores = {name: _search_scores(name, limits, SEARCH_SEEDS, *_search_baselines(name))
+                          for name in routes}
                 shortfall, slack = _search_fitness(scores, target.scenario)
                 row = {"generation": generation, **limits, "shortfall": shortfall, "slack": slack,
                        "fitness": 10 * shortfall - min(slack, 0.05), "scores": scores}
@@ -638,7 +639,8 @@ def driver_search(out: Path, target_name: str, generations: int, start: dict[str
     if cache.is_file():
         held_out = json.loads(cache.read_text())
     else:
-        held_out = {name: _search_scores(name, limits, EVAL_SEEDS) for name in judged}
+        held_out = {name: _search_scores(name, limits, EVAL_SEEDS, _baseline("comfort", name, out),
+                                         _baseline("regen_first", name, out)) for name in judged}
         cache.parent.mkdir(parents=True, exist_ok=True)
         atomic_write_text(cache, json.dumps(held_out))
     for label, scores in (("search 2000-2007", best["scores"]), ("held out 1000-1019", held_out)):
@@ -704,7 +706,8 @@ def main() -> None:
     parser.add_argument("--driver-family", type=int, metavar="N", help="measure N comfort-family drivers through "
                         "the speed channel on the first target's scenario (what the action space can express)")
     parser.add_argument("--around", metavar="NAME=VALUE,...", help="with --driver-family: draw the drivers around "
-                        "this one (each of its limits, " + ", ".join(FAMILY_RANGES) + ", times 0.85-1.15)")
+                        "this one (each of its limits, " + ", ".join(FAMILY_RANGES) + ", times 0.85-1.15); with "
+                        "--search-driver: the search's start")
     parser.add_argument("--family-seed", type=int, default=0, help="with --driver-family: the draw's seed (default 0)")
     parser.add_argument("--family-generalisation", action="store_true", help="with --driver-family: also measure "
                         "the drivers within T1's time and regen bounds on the target's T2 routes")
@@ -721,17 +724,12 @@ def main() -> None:
             or args.t3_sources):
         parser.error("give at least one of --prices, --optimize, --train, --report, --driver-family, "
                      "--search-driver, --t3-sources")
-    if args.prices:
-        print("\n".join(prices()))
-    if args.optimize:
-        run_optimizer(args.out, args.targets, args.generations, not args.no_progress)
-    if args.train:
-        run_training(args.out, args.targets, args.algos, args.seeds, args.timesteps, args.max_seconds,
-                     not args.no_progress)
     if args.family_generalisation and not args.driver_family:
         parser.error("--family-generalisation goes with --driver-family N")
     if args.around and not (args.driver_family or args.search_driver):
         parser.error("--around goes with --driver-family N or --search-driver GENERATIONS")
+    if args.search_routes and not args.search_driver:
+        parser.error("--search-routes goes with --search-driver GENERATIONS")
     if args.search_driver and not args.around:
         parser.error("--search-driver starts from --around's driver: give it")
     around = None
@@ -742,6 +740,13 @@ def main() -> None:
             parser.error(f"--around {args.around!r}: give NAME=VALUE pairs separated by commas")
         if set(around) != set(FAMILY_RANGES):
             parser.error(f"--around must give each of {', '.join(FAMILY_RANGES)} once (got {', '.join(around)})")
+    if args.prices:
+        print("\n".join(prices()))
+    if args.optimize:
+        run_optimizer(args.out, args.targets, args.generations, not args.no_progress)
+    if args.train:
+        run_training(args.out, args.targets, args.algos, args.seeds, args.timesteps, args.max_seconds,
+                     not args.no_progress)
     if args.driver_family:
         print("\n".join(driver_family(args.out, TARGETS[args.targets[0]].scenario, args.driver_family,
                                        args.family_seed, around)))
