@@ -91,6 +91,11 @@ from tqdm import tqdm
 EVAL_SEEDS = list(range(1000, 1020))
 """The held-out evaluation seeds (``--episodes`` shortens the list, for smoke runs)."""
 FAILURES = ("lane_departure", "wheel_lift_off", "rollover", "physics_blowup")
+# the targets' thresholds (issue 13), as fractions: T1's MSDV cut against the comfort driver, its travel-time
+# increase over it and its share of regen-first's energy; T3's lateral r.m.s. cut against the speed-limit driver and
+# its travel-time increase (T2 asks for any cut at no increase)
+T1_MSDV_CUT, T1_TIME_MAX, T1_REGEN_MIN = 0.15, 0.01, 0.95
+T3_LATERAL_CUT, T3_TIME_MAX = 0.15, 0.05
 
 
 @dataclass(frozen=True)
@@ -354,8 +359,8 @@ def report(out: Path, targets, algos, seeds) -> list[str]:
                 time_ratio = [m["travel_time"].mean() / comfort["travel_time"].mean() - 1 for m in learned.values()]
                 recovered = [m["regenerated"].mean() / regen["regenerated"].mean() for m in learned.values()]
                 failures = sum(int(np.isin(m["reason"], FAILURES).sum()) for m in learned.values())
-                met = (_interval(msdv_cut)[0] >= 0.15 and _interval(time_ratio)[0] <= 0.01
-                       and _interval(recovered)[0] >= 0.95 and failures == 0)
+                met = (_interval(msdv_cut)[0] >= T1_MSDV_CUT and _interval(time_ratio)[0] <= T1_TIME_MAX
+                       and _interval(recovered)[0] >= T1_REGEN_MIN and failures == 0)
                 rows.append(f"| {target_name} {target.scenario} | {algo} | {seeds_text} | {training} | MSDV "
                             f"{_pct(msdv_cut)} vs comfort ({comfort['msdv'].mean():.2f} m/s^1.5; target <= -15 %), "
                             f"time {_pct(time_ratio, sign=True)} (<= +1 %), regen {_pct(recovered, plain=True)} of "
@@ -382,8 +387,8 @@ def report(out: Path, targets, algos, seeds) -> list[str]:
                 time_ratio = [m["travel_time"].mean() / limit["travel_time"].mean() - 1 for m in learned.values()]
                 beats = optimized is not None and min(m["return"].mean() for m in learned.values()) >= \
                     optimized["return"].mean()
-                met = (failures == 0 and beats and _interval(lateral_cut)[0] >= 0.15
-                       and _interval(time_ratio)[0] <= 0.05)
+                met = (failures == 0 and beats and _interval(lateral_cut)[0] >= T3_LATERAL_CUT
+                       and _interval(time_ratio)[0] <= T3_TIME_MAX)
                 learned_return = _mean([m["return"].mean() for m in learned.values()])
                 optimiser_return = optimized["return"].mean() if optimized is not None else float("nan")
                 rows.append(f"| T3 {target.scenario} | {algo} | {seeds_text} | {training} | failures {failures} of "
@@ -448,14 +453,14 @@ def driver_family(out: Path, scenario_name: str, samples: int, seed: int = 0,
         path.parent.mkdir(parents=True, exist_ok=True)
         atomic_write_text(path, "".join(json.dumps(row) + "\n" for row in rows))
     rows = rows[:samples]
-    kept = [r for r in rows if r["regen"] >= 0.95 and r["failures"] == 0]
+    kept = [r for r in rows if r["regen"] >= T1_REGEN_MIN and r["failures"] == 0]
     family = f"{len(rows)} drivers{' around the given one' if around else ''}"
     lines = [f"| {scenario_name} ({scenario.reward_preset}), {family} | return | MSDV vs comfort | time vs comfort "
              "| regen vs regen-first | limits |",
              "|---|---|---|---|---|---|"]
     for label, key, candidates in (
             ("best return", "return", rows),
-            ("best MSDV cut within T1's time and regen", "msdv_cut", [r for r in kept if r["time"] <= 0.01]),
+            ("best MSDV cut within T1's time and regen", "msdv_cut", [r for r in kept if r["time"] <= T1_TIME_MAX]),
             ("best MSDV cut at no more time than the comfort driver", "msdv_cut", [r for r in kept if r["time"] <= 0])):
         row = max(candidates, key=lambda r: r[key], default=None)
         if row is None:
@@ -487,7 +492,7 @@ def family_generalisation(out: Path, target_name: str, samples: int, around) -> 
     Returns the markdown rows."""
     target = TARGETS[target_name]
     family = _jsonl(_family_path(out, target.scenario, around))[:samples]
-    kept = [r for r in family if r["time"] <= 0.01 and r["regen"] >= 0.95 and r["failures"] == 0]
+    kept = [r for r in family if r["time"] <= T1_TIME_MAX and r["regen"] >= T1_REGEN_MIN and r["failures"] == 0]
     path = out / f"{_family_path(out, target.scenario, around).stem}-generalisation.jsonl"
     measured = {(row["route"], _limits_key(row)): row for row in _jsonl(path)}
     lines = [f"| {target.scenario}'s family of {len(family)}{' around the given driver' if around else ''}, on "
@@ -522,7 +527,7 @@ def family_generalisation(out: Path, target_name: str, samples: int, around) -> 
                      f"{-max(cuts, default=0):+.1f} … {-min(cuts, default=0):+.1f} % | "
                      f"{100 * min((r['time'] for r in here), default=0):+.1f} … "
                      f"{100 * max((r['time'] for r in here), default=0):+.1f} % | {len(met)} met |")
-    with_t1 = [r for r in kept if _limits_key(r) in meets_everywhere and r["msdv_cut"] >= 0.15]
+    with_t1 = [r for r in kept if _limits_key(r) in meets_everywhere and r["msdv_cut"] >= T1_MSDV_CUT]
     lines.append(f"| every route | drivers meeting T2 on all of them | {len(meets_everywhere)} | | of those, also T1's "
                  f"-15 % MSDV: {len(with_t1)} |")
     return lines
@@ -563,7 +568,7 @@ def _search_fitness(scores: dict[str, dict[str, float]], scenario_name: str) -> 
     t1 = scores[scenario_name]
     shortfall = (max(0.0, 0.175 - t1["cut"]) + max(0.0, t1["time"] + 0.002) + max(0.0, 0.98 - t1["regen"])
                  + sum(value["failures"] for value in scores.values()))
-    slack = min(t1["cut"] - 0.15, 0.01 - t1["time"])
+    slack = min(t1["cut"] - T1_MSDV_CUT, T1_TIME_MAX - t1["time"])
     for name, value in scores.items():
         if name != scenario_name:
             shortfall += max(0.0, 0.02 - value["cut"]) + max(0.0, value["time"] + 0.005)
@@ -574,7 +579,7 @@ def _search_fitness(scores: dict[str, dict[str, float]], scenario_name: str) -> 
 def _meets_targets(scores: dict[str, dict[str, float]], scenario_name: str) -> bool:
     """Whether the scores meet T1's criteria on ``scenario_name`` and T2's on the others, without margins."""
     t1 = scores[scenario_name]
-    return (t1["cut"] >= 0.15 and t1["time"] <= 0.01 and t1["regen"] >= 0.95
+    return (t1["cut"] >= T1_MSDV_CUT and t1["time"] <= T1_TIME_MAX and t1["regen"] >= T1_REGEN_MIN
             and all(value["failures"] == 0 for value in scores.values())
             and all(value["cut"] > 0 and value["time"] <= 0 for name, value in scores.items() if name != scenario_name))
 
