@@ -25,7 +25,8 @@ configs' seeds, their EvalCallback 10 000 + seed), mean and 95 % interval over t
   on a comfort driver that ``--search-driver`` chose for T1's and T2's criteria on seeds none of the held-out ones
   (``ppo_carroute_residual_wide``).
 * T1-wide-blind: T1-wide with the driver searched on two other routes instead of T2's, so that T2 judges routes
-  neither the driver nor the policy has driven (``ppo_carroute_residual_wide_blind``).
+  neither the driver nor the policy has driven; PPO and SAC as its residual (``ppo_carroute_residual_wide_blind``,
+  ``sac_carroute_residual_wide_blind``, SAC with its entropy coefficient starting at 0.01).
 * For every scenario, the gap between the learned policy and the ``kinetosis optimize`` profile (same seeds).
 
 Usage (each step skips what is already done in ``--out``, so an interrupted benchmark resumes, and a larger
@@ -54,8 +55,9 @@ Usage (each step skips what is already done in ``--out``, so an interrupted benc
                                       # CMA-ES over the comfort driver's limits for T1 and T2 (T1-wide's driver)
     python benchmarks/learning.py --optimize --train --report --targets T1-wide --out runs/learning   # T1-wide
     python benchmarks/learning.py --search-driver 9 --targets T1-wide-blind --out runs/learning \\
-      --search-routes salter_circuit choice_rough_shortcut --around ...   # T1-wide-blind's driver
-    python benchmarks/learning.py --train --report --targets T1-wide-blind --out runs/learning
+      --search-routes salter_circuit choice_rough_shortcut --around ...   # T1-wide-blind's driver (9
+                                      # generations; the README also reports 24)
+    python benchmarks/learning.py --optimize --train --report --targets T1-wide-blind --out runs/learning
     python benchmarks/learning.py --train --report --timesteps 4096 --episodes 2 --out /tmp/tiny   # a smoke run
 
 Each training run writes ``benchmark.json`` beside its run folder with its wall-clock time and end-to-end rate
@@ -131,9 +133,9 @@ TARGETS = {
                       generalisation=("carroute_salter_wide:choice_short_curvy",
                                       "carroute_salter_wide:choice_long_smooth")),
     # T1-wide with a driver searched on two other routes (none of T2's): T2 as a test on unseen routes
-    "T1-wide-blind": Target({"ppo": "ppo_carroute_residual_wide_blind"}, "carroute_salter_wide",
-                            generalisation=("carroute_salter_wide:choice_short_curvy",
-                                            "carroute_salter_wide:choice_long_smooth")),
+    "T1-wide-blind": Target({"ppo": "ppo_carroute_residual_wide_blind", "sac": "sac_carroute_residual_wide_blind"},
+                            "carroute_salter_wide", generalisation=("carroute_salter_wide:choice_short_curvy",
+                                                                    "carroute_salter_wide:choice_long_smooth")),
     "T3": Target({"ppo": "ppo_busbridge", "sac": "sac_busbridge"}, "busbridge_2yr_steer"),
 }
 OPTIMIZE = {  # the optimiser's settings per scenario (the yardstick of every target and of T2)
@@ -595,7 +597,9 @@ def driver_search(out: Path, target_name: str, generations: int, start: dict[str
     digest of the start and the routes); a rerun replays the stored scores through the same CMA (its asks depend
     only on its seed and the scores told) and continues. Returns the markdown rows of the chosen driver (the best
     score among those meeting every criterion on the search seeds, without the margins; the best score where none
-    does), on the search seeds and routes, and on the held-out seeds on the target's scenario and T2's routes."""
+    does), on the search seeds and routes, and on the held-out seeds on the target's scenario and T2's routes; where
+    several meet every criterion, the range of their held-out scores per route and how many of them keep T1's and
+    that route's T2 criteria there."""
     from cmaes import CMA
 
     target = TARGETS[target_name]
@@ -639,22 +643,38 @@ def driver_search(out: Path, target_name: str, generations: int, start: dict[str
     lines = [f"| {target.scenario}, driver search ({index} drivers, {generations} generations) | seeds | route | "
              "MSDV vs comfort | time vs comfort | regen vs regen-first | failures |", "|---|---|---|---|---|---|---|",
              f"| {chosen}: {', '.join(f'{name}={value:g}' for name, value in limits.items())} | | | | | | |"]
-    judged = (target.scenario, *target.generalisation)
-    cache = out / "eval" / f"search-{target.scenario}-{'-'.join(f'{v:g}' for v in limits.values())}.json"
-    if cache.is_file():
-        held_out = json.loads(cache.read_text())
-    else:
-        held_out = {name: _search_scores(name, limits, EVAL_SEEDS, _baseline("comfort", name, out),
-                                         _baseline("regen_first", name, out)) for name in judged}
-        cache.parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_text(cache, json.dumps(held_out))
+    held_out = _held_out_scores(out, target, limits)
     for label, scores in (("search 2000-2007", best["scores"]), ("held out 1000-1019", held_out)):
         for name in scores:
             value = scores[name]
             regen = f"{100 * value['regen']:.0f} %" if name == target.scenario else ""  # a T1 criterion only
             lines.append(f"| | {label} | {name} | {-100 * value['cut']:+.1f} % | {100 * value['time']:+.1f} % | "
                          f"{regen} | {value['failures']} |")
+    if len(meeting) > 1:  # does meeting the criteria on the search's routes carry over to the held-out ones?
+        everyone = [_held_out_scores(out, target, {name: row[name] for name in names}) for row in meeting]
+        for name in held_out:
+            cuts = [-100 * scores[name]["cut"] for scores in everyone]
+            times = [100 * scores[name]["time"] for scores in everyone]
+            met = sum(_meets_targets({target.scenario: scores[target.scenario], name: scores[name]}, target.scenario)
+                      for scores in everyone)  # T1 on the target's scenario, and T2 on this route
+            lines.append(f"| all {len(meeting)} meeting | held out 1000-1019 | {name} | {min(cuts):+.1f} … "
+                         f"{max(cuts):+.1f} % | {min(times):+.1f} … {max(times):+.1f} % | | {met} of them meet "
+                         f"{'T1' if name == target.scenario else 'T1 and T2 here'} |")
     return lines
+
+
+def _held_out_scores(out: Path, target: Target, limits: dict[str, float]) -> dict[str, dict[str, float]]:
+    """A searched driver's scores on the held-out seeds, on the target's scenario and its T2 routes (cached in
+    ``out/eval``)."""
+    cache = out / "eval" / f"search-{target.scenario}-{'-'.join(f'{v:g}' for v in limits.values())}.json"
+    if cache.is_file():
+        return json.loads(cache.read_text())
+    held_out = {name: _search_scores(name, limits, EVAL_SEEDS, _baseline("comfort", name, out),
+                                     _baseline("regen_first", name, out))
+                for name in (target.scenario, *target.generalisation)}
+    cache.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(cache, json.dumps(held_out))
+    return held_out
 
 
 def lateral_sources(out: Path) -> list[str]:

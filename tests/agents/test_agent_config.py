@@ -27,7 +27,7 @@ SHIPPED = ("ppo_busbridge", "ppo_busbridge_quick", "ppo_carroute", "sac_carroute
            "ppo_carroute_gentle", "sac_carroute_gentle", "ppo_carroute_dagger", "sac_carroute_dagger",
            "ppo_carroute_routes", "ppo_carroute_residual", "ppo_carroute_residual_routes",
            "sac_carroute_residual", "ppo_carroute_residual_wide",
-           "ppo_carroute_residual_wide_blind")
+           "ppo_carroute_residual_wide_blind", "sac_carroute_residual_wide_blind")
 
 
 def test_every_shipped_config_is_checked_here():
