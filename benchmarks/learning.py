@@ -446,12 +446,9 @@ def driver_family(out: Path, scenario_name: str, samples: int, seed: int = 0,
     comfort, regen = _baseline("comfort", scenario_name, out), _baseline("regen_first", scenario_name, out)
     for draw in draws[len(rows):]:
         limits = {name: round(float(value), 2) for name, value in zip(FAMILY_RANGES, draw, strict=True)}
-        measured = measure(make_baseline("comfort_anchored", scenario, regen_share=1.0, **limits), scenario)
-        rows.append({**limits, "return": float(measured["return"].mean()),
-                     "msdv_cut": 1 - measured["msdv"].mean() / comfort["msdv"].mean(),
-                     "time": measured["travel_time"].mean() / comfort["travel_time"].mean() - 1,
-                     "regen": measured["regenerated"].mean() / regen["regenerated"].mean(),
-                     "failures": int(np.isin(measured["reason"], FAILURES).sum())})
+        scores = _driver_scores(scenario_name, limits, EVAL_SEEDS, comfort, regen)
+        rows.append({**limits, "return": scores["return"], "msdv_cut": scores["cut"], "time": scores["time"],
+                     "regen": scores["regen"], "failures": scores["failures"]})
         path.parent.mkdir(parents=True, exist_ok=True)
         atomic_write_text(path, "".join(json.dumps(row) + "\n" for row in rows))
     rows = rows[:samples]
@@ -485,6 +482,22 @@ def _against_comfort(result: dict[str, np.ndarray], comfort: dict[str, np.ndarra
             float(result["travel_time"].mean() / comfort["travel_time"].mean() - 1))
 
 
+def _driver_scores(scenario_name: str, limits: dict[str, float], seeds, comfort: dict[str, np.ndarray],
+                   regen: dict[str, np.ndarray] | None = None) -> dict[str, float]:
+    """A comfort driver with ``limits`` (regen first) through the speed channel of ``scenario_name`` on ``seeds``:
+    its mean return, and its MSDV cut, travel-time change and failures against ``comfort`` (the comfort driver's
+    measurement on the same seeds); given ``regen`` (regen-first's), also its share of regen-first's energy."""
+    scenario = scenario_named(scenario_name)
+    result = measure(make_baseline("comfort_anchored", scenario, regen_share=1.0, **limits), scenario, seeds)
+    cut, slower = _against_comfort(result, comfort)
+    scores = {"return": float(result["return"].mean()), "cut": cut, "time": slower,
+              "failures": int(np.isin(result["reason"], FAILURES).sum())}
+    if regen is not None:
+        scores["regen"] = (float(result["regenerated"].mean() / regen["regenerated"].mean())
+                           if regen["regenerated"].mean() > 0 else 1.0)
+    return scores
+
+
 def family_generalisation(out: Path, target_name: str, samples: int, around) -> list[str]:
     """T2 for the drivers T1's policies could be cloned from: every driver of the ``--driver-family`` draw within
     T1's time (<= +1 %) and regen (>= 95 %) bounds, with no failures, measured on the target's generalisation routes
@@ -516,10 +529,9 @@ def family_generalisation(out: Path, target_name: str, samples: int, around) -> 
             key = (route, _limits_key(row))
             if key not in measured:
                 limits = {name: row[name] for name in FAMILY_RANGES}
-                result = measure(make_baseline("comfort_anchored", scenario, regen_share=1.0, **limits), scenario)
-                cut, slower = _against_comfort(result, comfort)
-                measured[key] = {"route": route, **limits, "msdv_cut": cut, "time": slower,
-                                 "failures": int(np.isin(result["reason"], FAILURES).sum())}
+                scores = _driver_scores(route, limits, EVAL_SEEDS, comfort)
+                measured[key] = {"route": route, **limits, "msdv_cut": scores["cut"], "time": scores["time"],
+                                 "failures": scores["failures"]}
                 atomic_write_text(path, "".join(json.dumps(value) + "\n" for value in measured.values()))
         here = [measured[(route, _limits_key(r))] for r in kept]
         met = [r for r in here if r["msdv_cut"] > 0 and r["time"] <= 0 and r["failures"] == 0]
@@ -541,18 +553,6 @@ SEARCH_BOUNDS = {  # the search's box for the comfort driver's limits [m/s², m/
     "lateral_accel_max": (0.3, 3.0), "lateral_jerk_max": (0.15, 1.5), "accel_max": (0.3, 1.5),
     "decel_max": (0.6, 3.0), "planning_decel": (0.3, 1.2), "jerk_max": (0.1, 1.0)}
 SEARCH_POPULATION = 8
-
-
-def _search_scores(scenario_name: str, limits: dict[str, float], seeds, comfort: dict[str, np.ndarray],
-                   regen: dict[str, np.ndarray]) -> dict[str, float]:
-    """A comfort driver with ``limits`` (regen first) through the speed channel of ``scenario_name``: its MSDV cut,
-    travel-time change and failures against ``comfort`` (the comfort driver's measurement on the same ``seeds``),
-    and its regen against ``regen`` (regen-first's)."""
-    scenario = scenario_named(scenario_name)
-    result = measure(make_baseline("comfort_anchored", scenario, regen_share=1.0, **limits), scenario, seeds)
-    cut, slower = _against_comfort(result, comfort)
-    return {"cut": cut, "time": slower, "regen": float(result["regenerated"].mean() / regen["regenerated"].mean())
-            if regen["regenerated"].mean() > 0 else 1.0, "failures": int(np.isin(result["reason"], FAILURES).sum())}
 
 
 @functools.cache
@@ -623,7 +623,7 @@ def driver_search(out: Path, target_name: str, generations: int, start: dict[str
                 if {name: row[name] for name in names} != limits:
                     raise RuntimeError(f"{path} row {index + 1} is not this search's driver; move the file away")
             else:
-                scores = {name: _search_scores(name, limits, SEARCH_SEEDS, *_search_baselines(name))
+                scores = {name: _driver_scores(name, limits, SEARCH_SEEDS, *_search_baselines(name))
                           for name in routes}
                 shortfall, slack = _search_fitness(scores, target.scenario)
                 row = {"generation": generation, **limits, "shortfall": shortfall, "slack": slack,
@@ -669,7 +669,7 @@ def _held_out_scores(out: Path, target: Target, limits: dict[str, float]) -> dic
     cache = out / "eval" / f"search-{target.scenario}-{'-'.join(f'{v:g}' for v in limits.values())}.json"
     if cache.is_file():
         return json.loads(cache.read_text())
-    held_out = {name: _search_scores(name, limits, EVAL_SEEDS, _baseline("comfort", name, out),
+    held_out = {name: _driver_scores(name, limits, EVAL_SEEDS, _baseline("comfort", name, out),
                                      _baseline("regen_first", name, out))
                 for name in (target.scenario, *target.generalisation)}
     cache.parent.mkdir(parents=True, exist_ok=True)
